@@ -1,0 +1,52 @@
+# ph15: PHANToM Premium 1.5A impedance control + NDOB toolchain.
+# `make` is the main job; `make test` runs every test (what CI runs). `make help` lists targets.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: all help setup derive derive-check verify test bench lint clean
+
+all: setup derive-check verify ## main job: set up, check generated/ is fresh, run the proofs
+
+help: ## list the targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-14s %s\n", $$1, $$2}'
+
+setup: $(STAMP) ## create .venv and install the project with its dev extras
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[dev]'
+	touch $@
+
+derive: setup ## regenerate generated/ from params/ and derive/
+	$(PY) -m derive generate
+
+derive-check: setup ## fail with a diff if generated/ is stale
+	$(PY) -m derive check
+
+verify: setup ## run the proofs and print the proof report
+	@$(call run_pytest,verify -q)
+
+# pytest exits 5 when it collected nothing: here that means a broken suite, so fail loudly.
+PYTEST = $(PY) -m pytest
+define run_pytest
+	$(PYTEST) $(1); status=$$?; \
+	if [ $$status -eq 5 ]; then echo "pytest collected no tests: failing on purpose" >&2; exit 1; fi; \
+	exit $$status
+endef
+
+test: setup ## every test (Python proofs and C tests)
+	@$(call run_pytest,verify -q)
+
+bench: setup ## performance figures (ratios against baselines measured in the same run)
+	$(PY) -m bench
+
+lint: setup ## static checks
+	$(VENV)/bin/ruff check derive verify bench
+
+clean: ## remove build output (keeps .venv and generated/)
+	rm -rf build .pytest_cache .ruff_cache .hypothesis
+	find . -name __pycache__ -type d -not -path './.venv/*' -prune -exec rm -rf {} +
