@@ -6,9 +6,9 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: all help setup derive derive-check verify test bench lint clean
+.PHONY: all help setup derive derive-check build verify test ctest bench lint clean
 
-all: setup derive-check verify ## main job: set up, check generated/ is fresh, run the proofs
+all: setup derive-check build verify ## main job: set up, check generated/ is fresh, build, run the proofs
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-14s %s\n", $$1, $$2}'
@@ -27,6 +27,16 @@ derive: setup ## regenerate generated/ from params/ and derive/
 derive-check: setup ## fail with a diff if generated/ is stale
 	$(PY) -m derive check
 
+BUILD := build
+RUNTIME_BUILD := $(BUILD)/runtime
+
+build: setup ## build the C runtime (static + shared, double + float) and its tests
+	cmake -S runtime -B $(RUNTIME_BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	cmake --build $(RUNTIME_BUILD) -j2
+
+ctest: build ## the C tests (cmocka) only
+	cd $(RUNTIME_BUILD) && ctest --output-on-failure
+
 verify: setup ## run the proofs and print the proof report
 	@$(call run_pytest,verify -q)
 
@@ -38,8 +48,9 @@ define run_pytest
 	exit $$status
 endef
 
-test: setup ## every test (Python proofs and C tests)
-	@$(call run_pytest,verify -q)
+test: build ## every test (Python proofs and C tests)
+	cd $(RUNTIME_BUILD) && ctest --output-on-failure
+	@$(call run_pytest,-q)
 
 bench: setup ## performance figures (ratios against baselines measured in the same run)
 	$(PY) -m bench

@@ -1,0 +1,76 @@
+# ph15 runtime: the 1 kHz controller library, linked with the generated model.
+#   ph15         static, double  (libph15.a)      ph15_shared  shared, double (libph15.so)
+#   ph15f        static, float   (libph15f.a)     ph15f_shared shared, float  (libph15f.so)
+cmake_minimum_required(VERSION 3.16)
+project(ph15 VERSION 0.1.0 LANGUAGES C)
+
+option(PH15_BUILD_TESTS "Build the cmocka tests" ON)
+option(PH15_SANITIZE "Build with ASan + UBSan (float-divide-by-zero, float-cast-overflow)" OFF)
+
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_C_FLAGS_RELEASE "-O2")  # no -ffast-math anywhere: NaN checks must survive
+
+set(PH15_GENERATED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../generated" CACHE PATH "generated model")
+set(PH15_RUNTIME_SOURCES
+  src/ph15_config.c src/ph15_info.c src/ph15_laws.c src/ph15_ndob.c
+  src/ph15_reference.c src/ph15_safety.c src/ph15_step.c)
+# hand-written code: the project's strict set; generated code: the set issue #2 requires
+set(PH15_STRICT -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow -Werror)
+set(PH15_GEN_FLAGS -Wall -Wextra -Wpedantic -Wdouble-promotion -Werror)
+set_source_files_properties(${PH15_RUNTIME_SOURCES} PROPERTIES COMPILE_OPTIONS "${PH15_STRICT}")
+set_source_files_properties("${PH15_GENERATED_DIR}/ph15_gen.c" "${PH15_GENERATED_DIR}/ph15_genf.c"
+  PROPERTIES COMPILE_OPTIONS "${PH15_GEN_FLAGS}")
+
+if(PH15_SANITIZE)
+  set(PH15_SAN -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflow
+               -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${PH15_SAN})
+  add_link_options(${PH15_SAN})
+endif()
+
+find_library(PH15_LIBM m)
+
+function(ph15_add_library name kind model_src)
+  add_library(${name} ${kind} ${PH15_RUNTIME_SOURCES} ${model_src})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PH15_GENERATED_DIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  if(PH15_LIBM)
+    target_link_libraries(${name} PUBLIC ${PH15_LIBM})
+  endif()
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+ph15_add_library(ph15 STATIC "${PH15_GENERATED_DIR}/ph15_gen.c")
+ph15_add_library(ph15_shared SHARED "${PH15_GENERATED_DIR}/ph15_gen.c")
+set_target_properties(ph15_shared PROPERTIES OUTPUT_NAME ph15)
+ph15_add_library(ph15f STATIC "${PH15_GENERATED_DIR}/ph15_genf.c")
+ph15_add_library(ph15f_shared SHARED "${PH15_GENERATED_DIR}/ph15_genf.c")
+set_target_properties(ph15f_shared PROPERTIES OUTPUT_NAME ph15f)
+foreach(t ph15f ph15f_shared)
+  target_compile_definitions(${t} PUBLIC PH15_USE_FLOAT)
+endforeach()
+
+if(PH15_BUILD_TESTS)
+  enable_testing()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+  file(GLOB PH15_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.c")
+  foreach(src ${PH15_TEST_SOURCES})
+    get_filename_component(tname ${src} NAME_WE)
+    foreach(variant ph15 ph15f)
+      set(exe ${tname}_${variant})
+      add_executable(${exe} ${src})
+      target_compile_options(${exe} PRIVATE ${PH15_STRICT} -Wno-conversion)
+      target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+      target_link_libraries(${exe} PRIVATE ${variant} PkgConfig::CMOCKA)
+      add_test(NAME ${exe} COMMAND ${exe})
+    endforeach()
+  endforeach()
+endif()

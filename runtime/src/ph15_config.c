@@ -1,0 +1,405 @@
+/*
+ * ph15_config.c - defaults (Table I "Simulation" column) and validation of ph15_config.
+ *
+ * Validation rejects, never repairs: the first bad field is reported by name.
+ */
+#include <string.h>
+
+#include "ph15_internal.h"
+
+#ifdef PH15_USE_FLOAT
+static const ph15_real k_default_p[PH15_NP] = PH15_P_SET_CAVUSOGLU2002_F;
+#else
+static const ph15_real k_default_p[PH15_NP] = PH15_P_SET_CAVUSOGLU2002;
+#endif
+
+static void set3(ph15_real v[3], ph15_real a, ph15_real b, ph15_real c) {
+    v[0] = a;
+    v[1] = b;
+    v[2] = c;
+}
+
+static void set_diag(ph15_real A[9], ph15_real d) {
+    int i;
+    for (i = 0; i < 9; ++i) {
+        A[i] = PH15_R(0.0);
+    }
+    A[0] = d;
+    A[4] = d;
+    A[8] = d;
+}
+
+void ph15_config_default(ph15_config *cfg) {
+    int i;
+    if (cfg == NULL) {
+        return;
+    }
+    memset(cfg, 0, sizeof(*cfg));
+    for (i = 0; i < PH15_NP; ++i) {
+        cfg->p_model[i] = k_default_p[i];
+    }
+    cfg->law = PH15_LAW_V2;
+    set_diag(cfg->K, PH15_R(7.5));               /* Table I: K_m = 7.5 I N/m */
+    set_diag(cfg->D, PH15_R(5.477225575051661)); /* Table I: D_m = 2 sqrt(7.5) I N s/m */
+    cfg->gravity_off = 0;
+
+    cfg->reference = PH15_REF_INPUT;
+    cfg->circle_radius = PH15_R(0.02); /* eq. 12: R = 0.02 m */
+    cfg->circle_period = PH15_R(5.0);  /* eq. 12: t1 = 5 s */
+    set3(cfg->setpoint, PH15_R(0.01), PH15_R(0.04), PH15_R(0.0)); /* Condition 3 */
+    cfg->setpoint_ramp_time = PH15_R(2.0);                         /* Condition 3: 2 s */
+    cfg->ref_smoothing_tau = PH15_R(0.0);
+    cfg->ref_pos_limit = PH15_R(0.5);
+    cfg->ref_vel_limit = PH15_R(2.0);
+    cfg->ref_acc_limit = PH15_R(50.0);
+
+    set3(cfg->ndob_Mhat, PH15_R(1.0e-3), PH15_R(1.0e-3), PH15_R(1.0e-3)); /* Table I */
+    set3(cfg->ndob_Y, PH15_R(9.58e-3), PH15_R(9.58e-3), PH15_R(9.58e-3)); /* Table I */
+    cfg->ndob_discretization = PH15_NDOB_ZOH;
+    cfg->ndob_mode = PH15_NDOB_ONLINE;
+    cfg->blend_time = PH15_R(0.05);
+
+    cfg->handson_on_N = PH15_R(0.5);
+    cfg->handson_off_N = PH15_R(0.2);
+    cfg->handson_dwell_on = PH15_R(0.05);
+    cfg->handson_dwell_off = PH15_R(0.3);
+    cfg->handson_baseline_tau = PH15_R(1.0);
+
+    /* 5 % of |det J| at home with C02 lengths (l1^2 l2 = 7.86e-3 m^3) */
+    cfg->dls_det_threshold = PH15_R(3.93e-4);
+    cfg->dls_lambda_max = PH15_R(0.02);
+
+    cfg->use_host_qd = 1;
+    /* Encoder: 2 pi / (4096 eta) = (1.153, 1.370, 1.370)e-4 rad (phantom_model.md §5). A 1 kHz
+     * backward difference turns it into up to 0.137 rad/s of quantisation noise (~0.056 rad/s
+     * rms); a first-order 50 Hz low-pass cuts the rms to ~0.022 rad/s (noise bandwidth
+     * pi/2 * 50 Hz of 500 Hz) for a 3.2 ms lag, far below the impedance (~1.6 Hz) and observer
+     * (L = 9.58 1/s) time scales. MAHI's hardware filters at 50 Hz too. */
+    cfg->qd_filter_cutoff_hz = PH15_R(50.0);
+    set3(cfg->v_max, PH15_R(10.0), PH15_R(10.0), PH15_R(10.0));
+    /* 4 encoder counts of margin per sample */
+    set3(cfg->jump_margin, PH15_R(4.6e-4), PH15_R(5.5e-4), PH15_R(5.5e-4));
+    cfg->dt_nominal = PH15_R(1.0e-3);
+    cfg->dt_min = PH15_R(0.5e-3);
+    cfg->dt_max = PH15_R(1.5e-3);
+
+    /* stall torque x capstan ratio (phantom_model.md §5); the continuous rating
+     * (0.380, 0.320, 0.320) N m needs a thermal model, which the host must provide */
+    set3(cfg->tau_max, PH15_R(1.716), PH15_R(1.445), PH15_R(1.445));
+    set3(cfg->dtau_max, PH15_R(20.0), PH15_R(20.0), PH15_R(20.0)); /* 0.02 N m per ms */
+    /* [U1] limits (phantom_model.md §1.4) */
+    set3(cfg->q_min, PH15_R(-1.5708), PH15_R(-1.07), PH15_R(-0.40));
+    set3(cfg->q_max, PH15_R(1.5708), PH15_R(1.97), PH15_R(2.92));
+    cfg->coupling_min = PH15_R(-0.93);
+    cfg->coupling_max = PH15_R(0.95);
+    cfg->q_plausible_margin = PH15_R(0.3);
+    cfg->joint_wall_k = PH15_R(10.0); /* MAHI's hard-stop springs */
+    cfg->joint_wall_d = PH15_R(0.1);
+    cfg->joint_wall_tau_max = PH15_R(0.5);
+    set3(cfg->ws_min, PH15_R(-0.15), PH15_R(-0.15), PH15_R(-0.20));
+    set3(cfg->ws_max, PH15_R(0.15), PH15_R(0.20), PH15_R(0.20));
+    cfg->ws_wall_k = PH15_R(200.0);
+    cfg->ws_wall_d = PH15_R(5.0);
+    cfg->ws_wall_f_max = PH15_R(2.0);
+    cfg->max_invalid_cycles = 1; /* reliability.md (b) row 1: two bad samples -> fault */
+    cfg->max_stale_cycles = 2;   /* row 4: k_max = 2 */
+    cfg->max_dt_cycles = 3;      /* row 7 */
+    cfg->frozen_tau = PH15_R(0.1);
+    cfg->frozen_time = PH15_R(0.1);
+    cfg->fault_reaction = PH15_REACT_RAMP;
+    set3(cfg->hold_damping, PH15_R(0.05), PH15_R(0.05), PH15_R(0.05));
+}
+
+/* --- validation ------------------------------------------------------------------ */
+
+typedef struct checker {
+    ph15_config_error *err;
+    int ok;
+} checker;
+
+static int fail(checker *c, const char *field, const char *reason) {
+    if (c->ok && c->err != NULL) {
+        c->err->field = field;
+        c->err->reason = reason;
+    }
+    c->ok = 0;
+    return 0;
+}
+
+static int finite_n(checker *c, const char *field, const ph15_real *v, int n) {
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!ph15_finite(v[i])) {
+            return fail(c, field, "not finite (NaN or Inf)");
+        }
+    }
+    return 1;
+}
+
+static int positive_n(checker *c, const char *field, const ph15_real *v, int n) {
+    int i;
+    if (!finite_n(c, field, v, n)) {
+        return 0;
+    }
+    for (i = 0; i < n; ++i) {
+        if (!(v[i] > PH15_R(0.0))) {
+            return fail(c, field, "must be > 0");
+        }
+    }
+    return 1;
+}
+
+static int nonneg_n(checker *c, const char *field, const ph15_real *v, int n) {
+    int i;
+    if (!finite_n(c, field, v, n)) {
+        return 0;
+    }
+    for (i = 0; i < n; ++i) {
+        if (!(v[i] >= PH15_R(0.0))) {
+            return fail(c, field, "must be >= 0");
+        }
+    }
+    return 1;
+}
+
+static int enum_in(checker *c, const char *field, int32_t v, int32_t lo, int32_t hi) {
+    if (v < lo || v > hi) {
+        return fail(c, field, "unknown value");
+    }
+    return 1;
+}
+
+/* Symmetric positive semi-definite: symmetry to rounding, all principal minors >= 0. */
+static int sym_psd(checker *c, const char *field, const ph15_real A[9]) {
+    ph15_real scale = PH15_R(0.0);
+    ph15_real tol;
+    int i;
+    if (!finite_n(c, field, A, 9)) {
+        return 0;
+    }
+    for (i = 0; i < 9; ++i) {
+        scale = ph15_max(scale, PH15_FABS(A[i]));
+    }
+    tol = PH15_R(1e-9) * scale;
+    if (PH15_FABS(A[1] - A[3]) > tol || PH15_FABS(A[2] - A[6]) > tol ||
+        PH15_FABS(A[5] - A[7]) > tol) {
+        return fail(c, field, "not symmetric");
+    }
+    if (A[0] < PH15_R(0.0) || A[4] < PH15_R(0.0) || A[8] < PH15_R(0.0)) {
+        return fail(c, field, "not positive semi-definite (negative diagonal)");
+    }
+    if (A[0] * A[4] - A[1] * A[3] < -tol * scale || A[0] * A[8] - A[2] * A[6] < -tol * scale ||
+        A[4] * A[8] - A[5] * A[7] < -tol * scale || ph15_det3(A) < -tol * scale * scale) {
+        return fail(c, field, "not positive semi-definite (negative principal minor)");
+    }
+    return 1;
+}
+
+static void check_model(checker *c, const ph15_real *p) {
+    static const int masses[] = {PH15_P_BE_M, PH15_P_DF_M, PH15_P_A_M, PH15_P_C_M};
+    static const int inertia_diag[] = {PH15_P_BE_IXX, PH15_P_BE_IYY, PH15_P_BE_IZZ,
+                                       PH15_P_DF_IXX, PH15_P_DF_IYY, PH15_P_DF_IZZ,
+                                       PH15_P_A_IXX,  PH15_P_A_IYY,  PH15_P_A_IZZ,
+                                       PH15_P_C_IXX,  PH15_P_C_IYY,  PH15_P_C_IZZ};
+    size_t i;
+    if (!finite_n(c, "p_model", p, PH15_NP)) {
+        return;
+    }
+    if (!(p[PH15_P_L1] > PH15_R(0.0)) || !(p[PH15_P_L2] > PH15_R(0.0)) ||
+        !(p[PH15_P_L3] > PH15_R(0.0))) {
+        fail(c, "p_model[PH15_P_L1..L3]", "link lengths must be > 0");
+        return;
+    }
+    if (!(p[PH15_P_GRAVITY] >= PH15_R(0.0))) {
+        fail(c, "p_model[PH15_P_GRAVITY]", "must be >= 0");
+        return;
+    }
+    if (!(p[PH15_P_TURRET_IYY] >= PH15_R(0.0)) || !(p[PH15_P_PAYLOAD_MASS] >= PH15_R(0.0)) ||
+        !(p[PH15_P_ROTOR_1] >= PH15_R(0.0)) || !(p[PH15_P_ROTOR_2] >= PH15_R(0.0)) ||
+        !(p[PH15_P_ROTOR_3] >= PH15_R(0.0))) {
+        fail(c, "p_model[turret/payload/rotor]", "must be >= 0");
+        return;
+    }
+    for (i = 0; i < sizeof(masses) / sizeof(masses[0]); ++i) {
+        if (!(p[masses[i]] > PH15_R(0.0))) {
+            fail(c, "p_model[PH15_P_*_M]", "body mass must be > 0");
+            return;
+        }
+    }
+    for (i = 0; i < sizeof(inertia_diag) / sizeof(inertia_diag[0]); ++i) {
+        if (!(p[inertia_diag[i]] >= PH15_R(0.0))) {
+            fail(c, "p_model[PH15_P_*_I**]", "principal inertia entries must be >= 0");
+            return;
+        }
+    }
+}
+
+ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err) {
+    checker ck;
+    checker *c = &ck;
+    ph15_real L;
+    int i;
+    ck.err = err;
+    ck.ok = 1;
+    if (err != NULL) {
+        err->field = "";
+        err->reason = "";
+    }
+    if (cfg == NULL) {
+        fail(c, "cfg", "NULL");
+        return PH15_ERR_NULL;
+    }
+    check_model(c, cfg->p_model);
+    enum_in(c, "law", cfg->law, PH15_LAW_V1, PH15_LAW_V3);
+    sym_psd(c, "K", cfg->K);
+    sym_psd(c, "D", cfg->D);
+    enum_in(c, "gravity_off", cfg->gravity_off, 0, 1);
+
+    enum_in(c, "reference", cfg->reference, PH15_REF_INPUT, PH15_REF_SETPOINT);
+    positive_n(c, "ref_pos_limit", &cfg->ref_pos_limit, 1);
+    positive_n(c, "ref_vel_limit", &cfg->ref_vel_limit, 1);
+    positive_n(c, "ref_acc_limit", &cfg->ref_acc_limit, 1);
+    positive_n(c, "circle_radius", &cfg->circle_radius, 1);
+    positive_n(c, "circle_period", &cfg->circle_period, 1);
+    if (c->ok && 2 * cfg->circle_radius > cfg->ref_pos_limit) {
+        fail(c, "circle_radius", "circle leaves ref_pos_limit");
+    }
+    if (finite_n(c, "setpoint", cfg->setpoint, 3)) {
+        for (i = 0; i < 3; ++i) {
+            if (PH15_FABS(cfg->setpoint[i]) > cfg->ref_pos_limit) {
+                fail(c, "setpoint", "outside ref_pos_limit");
+            }
+        }
+    }
+    nonneg_n(c, "setpoint_ramp_time", &cfg->setpoint_ramp_time, 1);
+    nonneg_n(c, "ref_smoothing_tau", &cfg->ref_smoothing_tau, 1);
+
+    positive_n(c, "ndob_Mhat", cfg->ndob_Mhat, 3);
+    positive_n(c, "ndob_Y", cfg->ndob_Y, 3);
+    enum_in(c, "ndob_discretization", cfg->ndob_discretization, PH15_NDOB_ZOH, PH15_NDOB_EULER);
+    enum_in(c, "ndob_mode", cfg->ndob_mode, PH15_NDOB_OFF, PH15_NDOB_AUTO);
+    nonneg_n(c, "blend_time", &cfg->blend_time, 1);
+
+    nonneg_n(c, "handson_off_N", &cfg->handson_off_N, 1);
+    positive_n(c, "handson_on_N", &cfg->handson_on_N, 1);
+    if (c->ok && !(cfg->handson_on_N > cfg->handson_off_N)) {
+        fail(c, "handson_on_N", "must exceed handson_off_N (hysteresis)");
+    }
+    nonneg_n(c, "handson_dwell_on", &cfg->handson_dwell_on, 1);
+    nonneg_n(c, "handson_dwell_off", &cfg->handson_dwell_off, 1);
+    positive_n(c, "handson_baseline_tau", &cfg->handson_baseline_tau, 1);
+
+    positive_n(c, "dls_det_threshold", &cfg->dls_det_threshold, 1);
+    positive_n(c, "dls_lambda_max", &cfg->dls_lambda_max, 1);
+
+    enum_in(c, "use_host_qd", cfg->use_host_qd, 0, 1);
+    positive_n(c, "v_max", cfg->v_max, 3);
+    nonneg_n(c, "jump_margin", cfg->jump_margin, 3);
+    positive_n(c, "dt_nominal", &cfg->dt_nominal, 1);
+    positive_n(c, "dt_min", &cfg->dt_min, 1);
+    positive_n(c, "dt_max", &cfg->dt_max, 1);
+    if (c->ok && !(cfg->dt_min <= cfg->dt_nominal && cfg->dt_nominal <= cfg->dt_max)) {
+        fail(c, "dt_min", "need dt_min <= dt_nominal <= dt_max");
+    }
+    if (c->ok && cfg->dt_max > PH15_R(0.1)) {
+        fail(c, "dt_max", "must be <= 0.1 s");
+    }
+    if (positive_n(c, "qd_filter_cutoff_hz", &cfg->qd_filter_cutoff_hz, 1) &&
+        !(cfg->qd_filter_cutoff_hz * cfg->dt_nominal < PH15_R(0.5))) {
+        fail(c, "qd_filter_cutoff_hz", "must be below the Nyquist frequency 1/(2 dt_nominal)");
+    }
+
+    positive_n(c, "tau_max", cfg->tau_max, 3);
+    positive_n(c, "dtau_max", cfg->dtau_max, 3);
+    if (finite_n(c, "q_min", cfg->q_min, 3) && finite_n(c, "q_max", cfg->q_max, 3)) {
+        for (i = 0; i < 3; ++i) {
+            if (!(cfg->q_min[i] < cfg->q_max[i])) {
+                fail(c, "q_min", "joint limits inverted (q_min >= q_max)");
+            }
+        }
+    }
+    if (finite_n(c, "coupling_min", &cfg->coupling_min, 1) &&
+        finite_n(c, "coupling_max", &cfg->coupling_max, 1) &&
+        !(cfg->coupling_min < cfg->coupling_max)) {
+        fail(c, "coupling_min", "coupling limits inverted");
+    }
+    nonneg_n(c, "q_plausible_margin", &cfg->q_plausible_margin, 1);
+    nonneg_n(c, "joint_wall_k", &cfg->joint_wall_k, 1);
+    nonneg_n(c, "joint_wall_d", &cfg->joint_wall_d, 1);
+    nonneg_n(c, "joint_wall_tau_max", &cfg->joint_wall_tau_max, 1);
+    if (finite_n(c, "ws_min", cfg->ws_min, 3) && finite_n(c, "ws_max", cfg->ws_max, 3)) {
+        for (i = 0; i < 3; ++i) {
+            if (!(cfg->ws_min[i] < cfg->ws_max[i])) {
+                fail(c, "ws_min", "workspace box inverted (ws_min >= ws_max)");
+            }
+        }
+    }
+    nonneg_n(c, "ws_wall_k", &cfg->ws_wall_k, 1);
+    nonneg_n(c, "ws_wall_d", &cfg->ws_wall_d, 1);
+    nonneg_n(c, "ws_wall_f_max", &cfg->ws_wall_f_max, 1);
+    if (cfg->max_invalid_cycles < 0 || cfg->max_invalid_cycles > 1000) {
+        fail(c, "max_invalid_cycles", "must be in [0, 1000]");
+    }
+    if (cfg->max_stale_cycles < 0 || cfg->max_stale_cycles > 1000) {
+        fail(c, "max_stale_cycles", "must be in [0, 1000]");
+    }
+    if (cfg->max_dt_cycles < 0 || cfg->max_dt_cycles > 1000) {
+        fail(c, "max_dt_cycles", "must be in [0, 1000]");
+    }
+    positive_n(c, "frozen_tau", &cfg->frozen_tau, 1);
+    positive_n(c, "frozen_time", &cfg->frozen_time, 1);
+    enum_in(c, "fault_reaction", cfg->fault_reaction, PH15_REACT_RAMP, PH15_REACT_HOLD);
+    nonneg_n(c, "hold_damping", cfg->hold_damping, 3);
+
+    if (c->ok && cfg->ndob_discretization == PH15_NDOB_EULER) {
+        for (i = 0; i < 3; ++i) {
+            L = cfg->ndob_Y[i] / cfg->ndob_Mhat[i];
+            if (!(L * cfg->dt_max < PH15_R(1.0))) {
+                fail(c, "ndob_Y", "forward Euler needs L dt_max < 1 (L = Y / Mhat)");
+            }
+        }
+    }
+    return c->ok ? PH15_OK : PH15_ERR_CONFIG;
+}
+
+ph15_status ph15_init(ph15_controller *c, const ph15_config *cfg, ph15_config_error *err) {
+    ph15_status st;
+    int i;
+    if (c == NULL) {
+        if (err != NULL) {
+            err->field = "controller";
+            err->reason = "NULL";
+        }
+        return PH15_ERR_NULL;
+    }
+    c->params.magic = 0u;
+    c->state.magic = 0u;
+    st = ph15_config_validate(cfg, err);
+    if (st != PH15_OK) {
+        return st;
+    }
+    c->params.cfg = *cfg;
+    (void)PH15_GEN_LUMP(cfg->p_model, c->params.pi_model);
+    for (i = 0; i < PH15_NPI; ++i) {
+        if (!ph15_finite(c->params.pi_model[i])) {
+            if (err != NULL) {
+                err->field = "p_model";
+                err->reason = "lumped parameters overflow (values too large)";
+            }
+            return PH15_ERR_CONFIG;
+        }
+    }
+    for (i = 0; i < 3; ++i) {
+        c->params.ndob_L[i] = cfg->ndob_Y[i] / cfg->ndob_Mhat[i];
+        if (!ph15_finite(c->params.ndob_L[i])) {
+            if (err != NULL) {
+                err->field = "ndob_Y";
+                err->reason = "L = Y / Mhat overflows";
+            }
+            return PH15_ERR_CONFIG;
+        }
+    }
+    c->params.qd_filter_tau = PH15_R(1.0) / (PH15_R(6.283185307179586) * cfg->qd_filter_cutoff_hz);
+    c->params.magic = PH15_PARAMS_MAGIC;
+    return PH15_OK;
+}

@@ -1,0 +1,137 @@
+/*
+ * ph15_internal.h - helpers shared by the runtime's translation units (not installed).
+ *
+ * Scalar math is routed through PH15_* macros so the float build calls sinf/cosf/... and
+ * never promotes to double (-Wdouble-promotion is an error here).
+ */
+#ifndef PH15_INTERNAL_H
+#define PH15_INTERNAL_H
+
+#include <math.h>
+
+#include "ph15/ph15.h"
+
+#ifdef PH15_USE_FLOAT
+#include "ph15_genf.h"
+#define PH15_SIN sinf
+#define PH15_COS cosf
+#define PH15_SQRT sqrtf
+#define PH15_FABS fabsf
+#define PH15_EXPM1 expm1f
+#define PH15_GEN_LUMP ph15_genf_lump_eval
+#define PH15_GEN_DYNAMICS ph15_genf_dynamics_eval
+#else
+#include "ph15_gen.h"
+#define PH15_SIN sin
+#define PH15_COS cos
+#define PH15_SQRT sqrt
+#define PH15_FABS fabs
+#define PH15_EXPM1 expm1
+#define PH15_GEN_LUMP ph15_gen_lump_eval
+#define PH15_GEN_DYNAMICS ph15_gen_dynamics_eval
+#endif
+
+/** A constant in the build's scalar type (no double promotion in the float build). */
+#define PH15_R(x) ((ph15_real)(x))
+
+#define PH15_PARAMS_MAGIC 0x50483135u /* "PH15" */
+#define PH15_STATE_MAGIC 0x53544154u  /* "STAT" */
+
+/* isfinite is a macro in C99 <math.h>; the canary test proves the build keeps it. */
+static inline int ph15_finite(ph15_real v) { return isfinite(v) ? 1 : 0; }
+
+static inline int ph15_finite3(const ph15_real v[3]) {
+    return ph15_finite(v[0]) & ph15_finite(v[1]) & ph15_finite(v[2]);
+}
+
+static inline ph15_real ph15_clamp(ph15_real v, ph15_real lo, ph15_real hi) {
+    /* only for values already known finite: NaN must never reach a clamp */
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+static inline ph15_real ph15_max(ph15_real a, ph15_real b) { return a > b ? a : b; }
+static inline ph15_real ph15_min(ph15_real a, ph15_real b) { return a < b ? a : b; }
+
+/* 3-vectors and row-major 3x3 matrices. */
+static inline void ph15_mv(const ph15_real A[9], const ph15_real v[3], ph15_real out[3]) {
+    out[0] = A[0] * v[0] + A[1] * v[1] + A[2] * v[2];
+    out[1] = A[3] * v[0] + A[4] * v[1] + A[5] * v[2];
+    out[2] = A[6] * v[0] + A[7] * v[1] + A[8] * v[2];
+}
+
+static inline void ph15_mtv(const ph15_real A[9], const ph15_real v[3], ph15_real out[3]) {
+    out[0] = A[0] * v[0] + A[3] * v[1] + A[6] * v[2];
+    out[1] = A[1] * v[0] + A[4] * v[1] + A[7] * v[2];
+    out[2] = A[2] * v[0] + A[5] * v[1] + A[8] * v[2];
+}
+
+static inline void ph15_copy3(const ph15_real a[3], ph15_real out[3]) {
+    out[0] = a[0];
+    out[1] = a[1];
+    out[2] = a[2];
+}
+
+static inline ph15_real ph15_det3(const ph15_real A[9]) {
+    return A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +
+           A[2] * (A[3] * A[7] - A[4] * A[6]);
+}
+
+/* --- modules --------------------------------------------------------------------- */
+
+/** Model terms at one state (controller's estimate parameters). Row-major matrices. */
+typedef struct ph15_model_terms {
+    ph15_real x[3], J[9], Jdot[9], M[9], S[9], g[3];
+} ph15_model_terms;
+
+void ph15_model_eval(const ph15_params *p, const ph15_real q[3], const ph15_real qd[3],
+                     ph15_model_terms *m);
+
+/** Damped inverse of J: Jinv = (J^T J + lambda^2 I)^-1 J^T; lambda^2 > 0 only when
+ *  |det J| < dls_det_threshold. Returns 1 when damping is active. */
+int ph15_jacobian_inverse(const ph15_params *p, const ph15_real J[9], ph15_real det_J,
+                          ph15_real Jinv[9]);
+
+/** Impedance law (eqs. 3, 5, 6) -> tau_imp. */
+void ph15_law_eval(const ph15_params *p, const ph15_model_terms *m, const ph15_real Jinv[9],
+                   const ph15_real qd[3], const ph15_real xd[3], const ph15_real x_d[3],
+                   const ph15_real xd_d[3], const ph15_real xdd_d[3], ph15_real tau[3]);
+
+/** Reference generator: desired motion at time t (s) since reset. */
+void ph15_reference_eval(const ph15_params *p, ph15_state *s, const ph15_input *in,
+                         ph15_real dt, ph15_real x_d[3], ph15_real xd_d[3],
+                         ph15_real xdd_d[3]);
+
+/** Observer update over the last interval (eq. 8) and estimate tau_NDOB at this sample. */
+void ph15_ndob_update(const ph15_params *p, ph15_state *s, ph15_real dt, const ph15_real qd[3],
+                      ph15_real tau_ndob[3]);
+
+/** Observer input of the interval that starts now: Shat qd + ghat - Y qd - tau_applied. */
+void ph15_ndob_input(const ph15_params *p, ph15_state *s, const ph15_model_terms *m,
+                     const ph15_real qd[3], const ph15_real tau_applied[3]);
+
+/** Mode logic (explicit, hands-on detector) and bumpless blending -> tau_comp. */
+void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
+                       const ph15_real tau_ndob[3], const ph15_real f_hat[3], int fhat_valid,
+                       ph15_real tau_comp[3], uint32_t *flags);
+
+/** Start a blend toward a new effective mode (captures the current compensation). */
+void ph15_mode_switch(const ph15_params *p, ph15_state *s, int32_t new_active,
+                      const ph15_real tau_ndob[3]);
+
+/** Joint-limit and workspace walls added to tau. */
+void ph15_walls(const ph15_params *p, const ph15_model_terms *m, const ph15_real q[3],
+                const ph15_real qd[3], const ph15_real xd[3], ph15_real tau[3],
+                uint32_t *flags);
+
+/** Per-joint saturation (direction-preserving scaling) and rate limit, in place. */
+void ph15_limit_torque(const ph15_params *p, const ph15_real tau_prev[3], ph15_real dt,
+                       ph15_real tau[3], uint32_t *flags);
+
+/** Check one input sample; returns PH15_CAUSE_NONE when it may be used. */
+int32_t ph15_check_input(const ph15_params *p, const ph15_state *s, const ph15_input *in);
+
+/** Append one cycle to the fault record (no-op once frozen). */
+void ph15_record_push(ph15_state *s, const ph15_input *in, int32_t status, int32_t cause,
+                      uint32_t flags, const ph15_real tau[3], const ph15_real tau_ndob[3]);
+
+#endif /* PH15_INTERNAL_H */

@@ -1,0 +1,155 @@
+/*
+ * ph15_ndob.c - the nonlinear disturbance observer (eq. 8) and the compensation modes.
+ *
+ * Observer (eq. 8, design_notes.md §2): L = Y Mhat^-1, p = Y qd,
+ *   zdot = -L z + L (Shat qd + ghat - tau - p), tau_NDOB = z + p,
+ * with diagonal Y and Mhat (Table I), so each axis is a scalar first-order system. The
+ * input u = Shat qd + ghat - Y qd - tau is held over each sample interval (the torque truly
+ * is: it is the zero-order-hold output; the state terms are sampled at the interval's
+ * start), which makes the exact discretisation
+ *   z+ = e^{-L dt} z + (1 - e^{-L dt}) u            (PH15_NDOB_ZOH, default)
+ * and a constant disturbance is then estimated with exactly the continuous time constant
+ * 1/L; forward Euler z+ = (1 - L dt) z + L dt u is the explicit alternative. tau is the
+ * torque actually applied (after saturation and rate limiting) so the observer cannot
+ * wind up (reliability.md lesson 4). The factors are cached per dt (no exp per cycle at a
+ * steady rate).
+ *
+ * Compensation (Fig. 1, Sec. IV): OFF -> 0; ONLINE -> tau_NDOB; OFFLINE -> a constant c
+ * captured at the switch. Every switch blends linearly from the compensation applied in
+ * the previous cycle to the new target over blend_time (bumpless), and the torque-rate
+ * limit bounds the per-cycle change in any case. AUTO runs the hands-on detector.
+ */
+#include "ph15_internal.h"
+
+static void ndob_factors(const ph15_params *p, ph15_state *s, ph15_real dt) {
+    int i;
+    if (dt == s->dt_cached) {
+        return;
+    }
+    for (i = 0; i < 3; ++i) {
+        const ph15_real Ldt = p->ndob_L[i] * dt;
+        s->ndob_a[i] = p->cfg.ndob_discretization == PH15_NDOB_EULER
+                           ? PH15_R(1.0) - Ldt
+                           : PH15_R(1.0) + PH15_EXPM1(-Ldt);
+    }
+    s->dt_cached = dt;
+}
+
+void ph15_ndob_update(const ph15_params *p, ph15_state *s, ph15_real dt, const ph15_real qd[3],
+                      ph15_real tau_ndob[3]) {
+    int i;
+    ndob_factors(p, s, dt);
+    for (i = 0; i < 3; ++i) {
+        const ph15_real a = s->ndob_a[i];
+        s->z[i] = a * s->z[i] + (PH15_R(1.0) - a) * s->u_prev[i];
+        tau_ndob[i] = s->z[i] + p->cfg.ndob_Y[i] * qd[i];
+    }
+}
+
+void ph15_ndob_input(const ph15_params *p, ph15_state *s, const ph15_model_terms *m,
+                     const ph15_real qd[3], const ph15_real tau_applied[3]) {
+    ph15_real Sqd[3];
+    int i;
+    ph15_mv(m->S, qd, Sqd);
+    for (i = 0; i < 3; ++i) {
+        const ph15_real g = p->cfg.gravity_off ? PH15_R(0.0) : m->g[i];
+        s->u_prev[i] = Sqd[i] + g - p->cfg.ndob_Y[i] * qd[i] - tau_applied[i];
+    }
+}
+
+void ph15_mode_switch(const ph15_params *p, ph15_state *s, int32_t new_active,
+                      const ph15_real tau_ndob[3]) {
+    int i;
+    if (new_active == PH15_NDOB_OFFLINE) {
+        for (i = 0; i < 3; ++i) {
+            /* explicit OFFLINE: the estimate now (tool held still); AUTO: the estimate
+             * before the hand was detected */
+            s->offline_c[i] =
+                s->mode_request == PH15_NDOB_AUTO ? s->baseline_tau[i] : tau_ndob[i];
+        }
+    }
+    ph15_copy3(s->comp_prev, s->comp_from);
+    s->blend_t = PH15_R(0.0);
+    s->mode_active = new_active;
+    (void)p;
+}
+
+/* Hands-on detector (beyond the paper): deviation of f_hat from a slowly tracked baseline,
+ * with hysteresis (on > off) and dwell times in both directions. The baseline follows
+ * f_hat only while no hand is detected and the deviation is below the on-threshold. */
+static void detector(const ph15_params *p, ph15_state *s, ph15_real dt,
+                     const ph15_real tau_ndob[3], const ph15_real f_hat[3]) {
+    const ph15_config *cfg = &p->cfg;
+    ph15_real dev2 = PH15_R(0.0);
+    ph15_real dev;
+    int i;
+    for (i = 0; i < 3; ++i) {
+        const ph15_real d = f_hat[i] - s->baseline[i];
+        dev2 += d * d;
+    }
+    dev = PH15_SQRT(dev2);
+    if (!s->hands_on) {
+        if (dev > cfg->handson_on_N) {
+            s->dwell += dt;
+            if (s->dwell >= cfg->handson_dwell_on) {
+                s->hands_on = 1;
+                s->dwell = PH15_R(0.0);
+            }
+        } else {
+            const ph15_real alpha = dt / (cfg->handson_baseline_tau + dt);
+            s->dwell = PH15_R(0.0);
+            for (i = 0; i < 3; ++i) {
+                s->baseline[i] += alpha * (f_hat[i] - s->baseline[i]);
+                s->baseline_tau[i] += alpha * (tau_ndob[i] - s->baseline_tau[i]);
+            }
+        }
+    } else {
+        if (dev < cfg->handson_off_N) {
+            s->dwell += dt;
+            if (s->dwell >= cfg->handson_dwell_off) {
+                s->hands_on = 0;
+                s->dwell = PH15_R(0.0);
+            }
+        } else {
+            s->dwell = PH15_R(0.0);
+        }
+    }
+}
+
+void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
+                       const ph15_real tau_ndob[3], const ph15_real f_hat[3], int fhat_valid,
+                       ph15_real tau_comp[3], uint32_t *flags) {
+    const ph15_config *cfg = &p->cfg;
+    int32_t want = s->mode_request;
+    ph15_real target[3];
+    ph15_real w;
+    int i;
+    if (want == PH15_NDOB_AUTO) {
+        if (fhat_valid) { /* near a singular pose the detector holds its decision */
+            detector(p, s, dt, tau_ndob, f_hat);
+        }
+        want = s->hands_on ? PH15_NDOB_OFFLINE : PH15_NDOB_ONLINE;
+        if (s->hands_on) {
+            *flags |= PH15_FLAG_HANDS_ON;
+        }
+    }
+    if (want != s->mode_active) {
+        ph15_mode_switch(p, s, want, tau_ndob);
+    }
+    for (i = 0; i < 3; ++i) {
+        target[i] = s->mode_active == PH15_NDOB_ONLINE    ? tau_ndob[i]
+                    : s->mode_active == PH15_NDOB_OFFLINE ? s->offline_c[i]
+                                                          : PH15_R(0.0);
+    }
+    w = cfg->blend_time > PH15_R(0.0) ? s->blend_t / cfg->blend_time : PH15_R(1.0);
+    if (w < PH15_R(1.0)) {
+        *flags |= PH15_FLAG_BLENDING;
+        s->blend_t += dt;
+    } else {
+        w = PH15_R(1.0);
+    }
+    for (i = 0; i < 3; ++i) {
+        tau_comp[i] = s->comp_from[i] + w * (target[i] - s->comp_from[i]);
+    }
+    ph15_copy3(tau_comp, s->comp_prev);
+}

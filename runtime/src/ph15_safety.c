@@ -1,0 +1,196 @@
+/*
+ * ph15_safety.c - input plausibility, joint-limit and workspace walls, torque limits and
+ * the fault record. Always on: nothing here can be disabled by configuration.
+ *
+ * Order of the input checks = order of precedence (the first cause wins). Every value is
+ * tested with isfinite() before any arithmetic touches it, and nothing non-finite is ever
+ * clamped (a clamp would turn NaN into a limit: ecosystem.md (c)).
+ */
+#include "ph15_internal.h"
+
+static int32_t check_vec(const ph15_real v[3], ph15_real limit, int32_t nonfinite,
+                         int32_t range) {
+    int i;
+    if (!ph15_finite3(v)) {
+        return nonfinite;
+    }
+    for (i = 0; i < 3; ++i) {
+        if (PH15_FABS(v[i]) > limit) {
+            return range;
+        }
+    }
+    return PH15_CAUSE_NONE;
+}
+
+int32_t ph15_check_input(const ph15_params *p, const ph15_state *s, const ph15_input *in) {
+    const ph15_config *cfg = &p->cfg;
+    const int32_t id_step = (int32_t)(in->sample_id - s->last_id); /* wrap-around safe */
+    ph15_real dt_total;
+    int i;
+    int32_t cause;
+    if (!in->device_ok) {
+        return PH15_CAUSE_DEVICE;
+    }
+    if (!ph15_finite(in->dt) || in->dt < cfg->dt_min || in->dt > cfg->dt_max) {
+        return PH15_CAUSE_DT;
+    }
+    if (id_step == 0) {
+        return PH15_CAUSE_STALE;
+    }
+    if (id_step < 0) {
+        return PH15_CAUSE_REORDERED;
+    }
+    if (!ph15_finite3(in->q)) {
+        return PH15_CAUSE_Q_NONFINITE;
+    }
+    for (i = 0; i < 3; ++i) {
+        if (in->q[i] < cfg->q_min[i] - cfg->q_plausible_margin ||
+            in->q[i] > cfg->q_max[i] + cfg->q_plausible_margin) {
+            return PH15_CAUSE_Q_RANGE;
+        }
+    }
+    dt_total = in->dt + s->dt_pending;
+    for (i = 0; i < 3; ++i) {
+        if (PH15_FABS(in->q[i] - s->q_prev[i]) > cfg->v_max[i] * dt_total + cfg->jump_margin[i]) {
+            return PH15_CAUSE_ENCODER_JUMP;
+        }
+    }
+    if (cfg->use_host_qd && in->qd_valid) {
+        if (!ph15_finite3(in->qd)) {
+            return PH15_CAUSE_QD_NONFINITE;
+        }
+        for (i = 0; i < 3; ++i) {
+            if (PH15_FABS(in->qd[i]) > cfg->v_max[i]) {
+                return PH15_CAUSE_QD_RANGE;
+            }
+        }
+    }
+    if (cfg->reference == PH15_REF_INPUT) {
+        cause = check_vec(in->x_d, cfg->ref_pos_limit, PH15_CAUSE_REF_NONFINITE,
+                          PH15_CAUSE_REF_RANGE);
+        if (cause == PH15_CAUSE_NONE && cfg->law != PH15_LAW_V3) {
+            cause = check_vec(in->xd_d, cfg->ref_vel_limit, PH15_CAUSE_REF_NONFINITE,
+                              PH15_CAUSE_REF_RANGE);
+            if (cause == PH15_CAUSE_NONE) {
+                cause = check_vec(in->xdd_d, cfg->ref_acc_limit, PH15_CAUSE_REF_NONFINITE,
+                                  PH15_CAUSE_REF_RANGE);
+            }
+        }
+        if (cause != PH15_CAUSE_NONE) {
+            return cause;
+        }
+    }
+    return PH15_CAUSE_NONE;
+}
+
+/* Upper and lower walls of one coordinate: a spring-damper that only pushes back into the
+ * allowed range, bounded by fmax. Written without branches on the data. */
+static ph15_real wall(ph15_real v, ph15_real vd, ph15_real lo, ph15_real hi, ph15_real k,
+                      ph15_real d, ph15_real fmax, int *active) {
+    const ph15_real over = v - hi;
+    const ph15_real under = lo - v;
+    const ph15_real f_hi = over > PH15_R(0.0) ? ph15_clamp(-k * over - d * vd, -fmax, PH15_R(0.0))
+                                              : PH15_R(0.0);
+    const ph15_real f_lo = under > PH15_R(0.0) ? ph15_clamp(k * under - d * vd, PH15_R(0.0), fmax)
+                                               : PH15_R(0.0);
+    *active |= (over > PH15_R(0.0)) | (under > PH15_R(0.0));
+    return f_hi + f_lo;
+}
+
+void ph15_walls(const ph15_params *p, const ph15_model_terms *m, const ph15_real q[3],
+                const ph15_real qd[3], const ph15_real xd[3], ph15_real tau[3],
+                uint32_t *flags) {
+    const ph15_config *cfg = &p->cfg;
+    int joint = 0;
+    int ws = 0;
+    ph15_real F[3], tw[3], wc;
+    int i;
+    for (i = 0; i < 3; ++i) {
+        tau[i] += wall(q[i], qd[i], cfg->q_min[i], cfg->q_max[i], cfg->joint_wall_k,
+                       cfg->joint_wall_d, cfg->joint_wall_tau_max, &joint);
+    }
+    /* parallelogram coupling c = q3 - q2, generalised force along dc/dq = (0, -1, 1) */
+    wc = wall(q[2] - q[1], qd[2] - qd[1], cfg->coupling_min, cfg->coupling_max,
+              cfg->joint_wall_k, cfg->joint_wall_d, cfg->joint_wall_tau_max, &joint);
+    tau[1] -= wc;
+    tau[2] += wc;
+    for (i = 0; i < 3; ++i) {
+        F[i] = wall(m->x[i], xd[i], cfg->ws_min[i], cfg->ws_max[i], cfg->ws_wall_k,
+                    cfg->ws_wall_d, cfg->ws_wall_f_max, &ws);
+    }
+    ph15_mtv(m->J, F, tw);
+    for (i = 0; i < 3; ++i) {
+        tau[i] += tw[i];
+    }
+    if (joint) {
+        *flags |= PH15_FLAG_JOINT_WALL;
+    }
+    if (ws) {
+        *flags |= PH15_FLAG_WORKSPACE;
+    }
+}
+
+void ph15_limit_torque(const ph15_params *p, const ph15_real tau_prev[3], ph15_real dt,
+                       ph15_real tau[3], uint32_t *flags) {
+    const ph15_config *cfg = &p->cfg;
+    ph15_real scale = PH15_R(1.0);
+    int i;
+    /* per-joint limits by scaling the whole vector: the direction is preserved
+     * (sawSensablePhantom scales the Cartesian force by its norm the same way) */
+    for (i = 0; i < 3; ++i) {
+        const ph15_real a = PH15_FABS(tau[i]);
+        if (a > cfg->tau_max[i]) {
+            scale = ph15_min(scale, cfg->tau_max[i] / a);
+        }
+    }
+    if (scale < PH15_R(1.0)) {
+        *flags |= PH15_FLAG_SATURATED;
+        for (i = 0; i < 3; ++i) {
+            tau[i] = ph15_clamp(tau[i] * scale, -cfg->tau_max[i], cfg->tau_max[i]);
+        }
+    }
+    for (i = 0; i < 3; ++i) {
+        const ph15_real step = cfg->dtau_max[i] * dt;
+        const ph15_real lo = tau_prev[i] - step;
+        const ph15_real hi = tau_prev[i] + step;
+        if (tau[i] < lo || tau[i] > hi) {
+            *flags |= PH15_FLAG_RATE_LIMITED;
+            tau[i] = ph15_clamp(tau[i], lo, hi);
+        }
+    }
+}
+
+void ph15_record_push(ph15_state *s, const ph15_input *in, int32_t status, int32_t cause,
+                      uint32_t flags, const ph15_real tau[3], const ph15_real tau_ndob[3]) {
+    ph15_record *r;
+    if (s->record_frozen) {
+        return;
+    }
+    r = &s->record[s->record_head];
+    r->sample_id = in->sample_id;
+    r->status = status;
+    r->cause = cause;
+    r->flags = flags;
+    r->dt = in->dt;
+    ph15_copy3(in->q, r->q);
+    ph15_copy3(tau, r->tau);
+    ph15_copy3(tau_ndob, r->tau_ndob);
+    s->record_head = (s->record_head + 1) % PH15_RECORD_LEN;
+    if (s->record_count < PH15_RECORD_LEN) {
+        s->record_count += 1;
+    }
+}
+
+int32_t ph15_record_copy(const ph15_state *s, ph15_record *out, int32_t max) {
+    int32_t n, start, i;
+    if (s == NULL || out == NULL || max <= 0) {
+        return 0;
+    }
+    n = s->record_count < max ? s->record_count : max;
+    /* oldest first: the newest n entries end just before record_head */
+    start = (s->record_head - n + PH15_RECORD_LEN) % PH15_RECORD_LEN;
+    for (i = 0; i < n; ++i) {
+        out[i] = s->record[(start + i) % PH15_RECORD_LEN];
+    }
+    return n;
+}

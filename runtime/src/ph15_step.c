@@ -1,0 +1,345 @@
+/*
+ * ph15_step.c - one servo cycle: validate, sense, evaluate the model, impedance law,
+ * observer, compensation, walls, limits; or reject the sample; or run the latched fault's
+ * safe reaction. Also reset and mode requests.
+ *
+ * Reactions (reliability.md (b)): R-REJECT holds the previous torque for at most
+ * max_*_cycles consecutive bad samples; beyond that, or on a device error, a numeric
+ * failure or a frozen encoder, the fault latches (first cause wins) and the configured
+ * reaction runs: RAMP (torque to zero at the rate limit) or HOLD (gravity compensation of
+ * the last valid state plus joint damping, rate limited). Only ph15_reset() clears it.
+ */
+#include <string.h>
+
+#include "ph15_internal.h"
+
+static int params_ok(const ph15_params *p) { return p != NULL && p->magic == PH15_PARAMS_MAGIC; }
+
+static void latch(ph15_state *s, int32_t cause) {
+    if (s->fault == PH15_CAUSE_NONE) {
+        s->fault = cause;
+    }
+}
+
+static void fill_common(const ph15_state *s, ph15_output *out) {
+    out->ndob_mode = s->mode_active;
+    out->fault = s->fault;
+    out->cycles = s->cycles;
+    out->rejected = s->rejected;
+    out->dt_rejected = s->dt_rejected;
+    out->skipped_ids = s->skipped_ids;
+    out->time = s->time;
+}
+
+/* Velocity used this cycle: the host's, or a first-order low-pass of the backward
+ * difference (cutoff qd_filter_cutoff_hz; see ph15_config_default for the default). */
+static void velocity(const ph15_params *p, ph15_state *s, const ph15_input *in,
+                     ph15_real dt_total, ph15_real qd[3], uint32_t *flags) {
+    int i;
+    if (p->cfg.use_host_qd && in->qd_valid) {
+        ph15_copy3(in->qd, qd);
+        ph15_copy3(in->qd, s->qd_filt);
+        return;
+    }
+    {
+        const ph15_real alpha = dt_total / (p->qd_filter_tau + dt_total);
+        for (i = 0; i < 3; ++i) {
+            const ph15_real raw = (in->q[i] - s->q_prev[i]) / dt_total;
+            s->qd_filt[i] += alpha * (raw - s->qd_filt[i]);
+            qd[i] = s->qd_filt[i];
+        }
+        *flags |= PH15_FLAG_QD_FILTERED;
+    }
+}
+
+/* The latched fault's reaction. valid: this cycle's sample passed the checks. */
+static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph15_input *in,
+                                  int valid, ph15_output *out) {
+    const ph15_config *cfg = &p->cfg;
+    const ph15_real dt = valid ? in->dt + s->dt_pending : cfg->dt_nominal;
+    ph15_real target[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
+    ph15_real qd[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
+    ph15_real tau[3];
+    uint32_t flags = 0u;
+    int i;
+    if (valid) {
+        velocity(p, s, in, dt, qd, &flags);
+        s->dt_pending = PH15_R(0.0);
+        if (cfg->fault_reaction == PH15_REACT_HOLD) {
+            ph15_model_terms m;
+            ph15_model_eval(p, in->q, qd, &m);
+            for (i = 0; i < 3; ++i) {
+                const ph15_real g = cfg->gravity_off ? PH15_R(0.0) : m.g[i];
+                if (ph15_finite(g)) {
+                    s->g_hold[i] = g;
+                }
+            }
+        }
+        ph15_copy3(in->q, s->q_prev);
+        s->last_id = in->sample_id;
+    }
+    if (cfg->fault_reaction == PH15_REACT_HOLD) {
+        for (i = 0; i < 3; ++i) {
+            target[i] = s->g_hold[i] - cfg->hold_damping[i] * qd[i];
+        }
+    }
+    ph15_copy3(target, tau);
+    ph15_limit_torque(p, s->tau_prev, dt, tau, &flags);
+    ph15_copy3(tau, s->tau_prev);
+    memset(out, 0, sizeof(*out));
+    ph15_copy3(tau, out->tau);
+    ph15_copy3(qd, out->qd);
+    out->flags = flags;
+    fill_common(s, out);
+    ph15_record_push(s, in, PH15_FAULTED, s->fault, flags, tau, out->tau_ndob);
+    return PH15_FAULTED;
+}
+
+static ph15_status reject(const ph15_params *p, ph15_state *s, const ph15_input *in,
+                          int32_t cause, ph15_output *out) {
+    const ph15_config *cfg = &p->cfg;
+    int32_t *run;
+    int32_t limit;
+    s->rejected += 1u;
+    if (cause == PH15_CAUSE_DT) {
+        s->dt_rejected += 1u;
+        run = &s->dt_run;
+        limit = cfg->max_dt_cycles;
+    } else if (cause == PH15_CAUSE_STALE || cause == PH15_CAUSE_REORDERED) {
+        run = &s->stale_run;
+        limit = cfg->max_stale_cycles;
+    } else {
+        run = &s->invalid_run;
+        limit = cfg->max_invalid_cycles;
+    }
+    *run += 1;
+    if (*run > limit) {
+        latch(s, cause);
+        ph15_record_push(s, in, PH15_REJECTED, cause, 0u, s->tau_prev, s->z);
+        s->record_frozen = 1;
+        return fault_reaction(p, s, in, 0, out);
+    }
+    /* the held torque keeps acting: its time joins the next accepted interval */
+    if (ph15_finite(in->dt) && in->dt > PH15_R(0.0) && in->dt <= cfg->dt_max) {
+        s->dt_pending += in->dt;
+    } else {
+        s->dt_pending += cfg->dt_nominal;
+    }
+    memset(out, 0, sizeof(*out));
+    ph15_copy3(s->tau_prev, out->tau);
+    out->reject_cause = cause;
+    fill_common(s, out);
+    ph15_record_push(s, in, PH15_REJECTED, cause, 0u, s->tau_prev, s->z);
+    return PH15_REJECTED;
+}
+
+static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_input *in,
+                             ph15_output *out) {
+    const ph15_config *cfg = &p->cfg;
+    ph15_model_terms m;
+    ph15_real qd[3], xd[3], x_d[3], xd_d[3], xdd_d[3], Jinv[9];
+    ph15_real tau_imp[3], tau_ndob[3], f_hat[3], tau_comp[3], tau[3];
+    ph15_real dt, det_J, net;
+    uint32_t flags = 0u;
+    int32_t cause, id_step;
+    int damped, frozen, i;
+
+    cause = ph15_check_input(p, s, in);
+    if (s->fault != PH15_CAUSE_NONE) {
+        return fault_reaction(p, s, in, cause == PH15_CAUSE_NONE, out);
+    }
+    if (cause == PH15_CAUSE_DEVICE) {
+        latch(s, cause);
+        ph15_record_push(s, in, PH15_FAULTED, cause, 0u, s->tau_prev, s->z);
+        s->record_frozen = 1;
+        return fault_reaction(p, s, in, 0, out);
+    }
+    if (cause != PH15_CAUSE_NONE) {
+        return reject(p, s, in, cause, out);
+    }
+
+    id_step = (int32_t)(in->sample_id - s->last_id);
+    if (id_step > 1) {
+        flags |= PH15_FLAG_SAMPLE_GAP;
+        s->skipped_ids += (uint32_t)(id_step - 1);
+    }
+    dt = in->dt + s->dt_pending;
+    velocity(p, s, in, dt, qd, &flags);
+    s->time += dt;
+
+    ph15_model_eval(p, in->q, qd, &m);
+    det_J = ph15_det3(m.J);
+    damped = ph15_jacobian_inverse(p, m.J, det_J, Jinv);
+    if (damped) {
+        flags |= PH15_FLAG_DLS | PH15_FLAG_FHAT_INVALID;
+    }
+    ph15_mv(m.J, qd, xd);
+    ph15_reference_eval(p, s, in, dt, x_d, xd_d, xdd_d);
+    ph15_law_eval(p, &m, Jinv, qd, xd, x_d, xd_d, xdd_d, tau_imp);
+
+    if (s->cycles == 0u) {
+        /* first sample after reset: no previous interval; start the estimate at 0 */
+        for (i = 0; i < 3; ++i) {
+            s->z[i] = -cfg->ndob_Y[i] * qd[i];
+        }
+    }
+    ph15_ndob_update(p, s, dt, qd, tau_ndob);
+    ph15_mtv(Jinv, tau_ndob, f_hat); /* f_hat = J^-T tau_NDOB */
+    ph15_compensation(p, s, dt, tau_ndob, f_hat, !damped, tau_comp, &flags);
+
+    for (i = 0; i < 3; ++i) {
+        tau[i] = tau_imp[i] - tau_comp[i];
+    }
+    ph15_walls(p, &m, in->q, qd, xd, tau, &flags);
+
+    /* frozen encoder: q bit-identical while a net torque well above friction acts */
+    frozen = in->q[0] == s->q_prev[0] && in->q[1] == s->q_prev[1] && in->q[2] == s->q_prev[2];
+    net = PH15_R(0.0);
+    for (i = 0; i < 3; ++i) {
+        net = ph15_max(net, PH15_FABS(s->tau_prev[i] - (cfg->gravity_off ? PH15_R(0.0) : m.g[i])));
+    }
+    s->frozen_t = (frozen && net > cfg->frozen_tau) ? s->frozen_t + dt : PH15_R(0.0);
+
+    if (!ph15_finite3(tau) || !ph15_finite3(tau_ndob) || !ph15_finite3(m.g) ||
+        !ph15_finite3(f_hat) || !ph15_finite3(m.x)) {
+        latch(s, PH15_CAUSE_NUMERIC);
+    } else if (s->frozen_t > cfg->frozen_time) {
+        latch(s, PH15_CAUSE_ENCODER_FROZEN);
+    }
+    if (s->fault != PH15_CAUSE_NONE) {
+        ph15_record_push(s, in, PH15_FAULTED, s->fault, flags, s->tau_prev, s->z);
+        s->record_frozen = 1;
+        s->time -= dt; /* the faulting sample is not an accepted cycle */
+        return fault_reaction(p, s, in, 0, out);
+    }
+
+    ph15_limit_torque(p, s->tau_prev, dt, tau, &flags);
+    ph15_ndob_input(p, s, &m, qd, tau);
+    for (i = 0; i < 3; ++i) {
+        s->g_hold[i] = cfg->gravity_off ? PH15_R(0.0) : m.g[i];
+    }
+    ph15_copy3(tau, s->tau_prev);
+    ph15_copy3(in->q, s->q_prev);
+    s->last_id = in->sample_id;
+    s->dt_pending = PH15_R(0.0);
+    s->cycles += 1u;
+    s->invalid_run = 0;
+    s->stale_run = 0;
+    s->dt_run = 0;
+
+    ph15_copy3(tau, out->tau);
+    ph15_copy3(tau_imp, out->tau_imp);
+    ph15_copy3(tau_ndob, out->tau_ndob);
+    ph15_copy3(tau_comp, out->tau_comp);
+    ph15_copy3(f_hat, out->f_hat);
+    ph15_copy3(m.x, out->x);
+    ph15_copy3(xd, out->xd);
+    ph15_copy3(x_d, out->x_d);
+    ph15_copy3(xd_d, out->xd_d);
+    ph15_copy3(xdd_d, out->xdd_d);
+    ph15_copy3(qd, out->qd);
+    out->det_J = det_J;
+    out->flags = flags;
+    out->reject_cause = PH15_CAUSE_NONE;
+    fill_common(s, out);
+    ph15_record_push(s, in, PH15_OK, PH15_CAUSE_NONE, flags, tau, tau_ndob);
+    return PH15_OK;
+}
+
+ph15_status ph15_step_pure(const ph15_params *params, const ph15_state *s_in,
+                           const ph15_input *in, ph15_state *s_out, ph15_output *out) {
+    if (params == NULL || s_in == NULL || in == NULL || s_out == NULL || out == NULL) {
+        return PH15_ERR_NULL;
+    }
+    if (!params_ok(params) || s_in->magic != PH15_STATE_MAGIC) {
+        return PH15_ERR_STATE;
+    }
+    if (s_out != s_in) {
+        memcpy(s_out, s_in, sizeof(*s_out));
+    }
+    return step_impl(params, s_out, in, out);
+}
+
+ph15_status ph15_step(ph15_controller *c, const ph15_input *in, ph15_output *out) {
+    if (c == NULL || in == NULL || out == NULL) {
+        return PH15_ERR_NULL;
+    }
+    if (!params_ok(&c->params) || c->state.magic != PH15_STATE_MAGIC) {
+        return PH15_ERR_STATE;
+    }
+    return step_impl(&c->params, &c->state, in, out);
+}
+
+ph15_status ph15_reset_pure(const ph15_params *params, const ph15_real q[3],
+                            uint32_t sample_id, ph15_state *s) {
+    const ph15_config *cfg;
+    ph15_model_terms m;
+    const ph15_real zero[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
+    int i;
+    if (params == NULL || q == NULL || s == NULL) {
+        return PH15_ERR_NULL;
+    }
+    if (!params_ok(params)) {
+        return PH15_ERR_STATE;
+    }
+    cfg = &params->cfg;
+    if (!ph15_finite3(q)) {
+        return PH15_ERR_ARG;
+    }
+    for (i = 0; i < 3; ++i) {
+        if (q[i] < cfg->q_min[i] - cfg->q_plausible_margin ||
+            q[i] > cfg->q_max[i] + cfg->q_plausible_margin) {
+            return PH15_ERR_ARG;
+        }
+    }
+    memset(s, 0, sizeof(*s));
+    ph15_model_eval(params, q, zero, &m);
+    s->last_id = sample_id;
+    s->mode_request = cfg->ndob_mode;
+    s->mode_active = cfg->ndob_mode == PH15_NDOB_AUTO ? PH15_NDOB_ONLINE : cfg->ndob_mode;
+    s->fault = PH15_CAUSE_NONE;
+    s->blend_t = cfg->blend_time; /* no blend pending */
+    s->dt_cached = PH15_R(-1.0);
+    for (i = 0; i < 3; ++i) {
+        s->q_prev[i] = q[i];
+        s->x_start[i] = m.x[i];
+        s->x_filt[i] = m.x[i];
+        s->g_hold[i] = cfg->gravity_off ? PH15_R(0.0) : m.g[i];
+    }
+    s->magic = PH15_STATE_MAGIC;
+    return PH15_OK;
+}
+
+ph15_status ph15_reset(ph15_controller *c, const ph15_real q[3], uint32_t sample_id) {
+    if (c == NULL) {
+        return PH15_ERR_NULL;
+    }
+    return ph15_reset_pure(&c->params, q, sample_id, &c->state);
+}
+
+ph15_status ph15_set_mode_pure(const ph15_params *params, ph15_state *s, int32_t mode) {
+    if (params == NULL || s == NULL) {
+        return PH15_ERR_NULL;
+    }
+    if (!params_ok(params) || s->magic != PH15_STATE_MAGIC) {
+        return PH15_ERR_STATE;
+    }
+    if (mode < PH15_NDOB_OFF || mode > PH15_NDOB_AUTO) {
+        return PH15_ERR_ARG;
+    }
+    s->mode_request = mode;
+    if (mode == PH15_NDOB_AUTO) {
+        s->hands_on = 0;
+        s->dwell = PH15_R(0.0);
+        /* start the baselines from what is compensated now */
+        ph15_copy3(s->comp_prev, s->baseline_tau);
+    }
+    return PH15_OK;
+}
+
+ph15_status ph15_set_mode(ph15_controller *c, int32_t mode) {
+    if (c == NULL) {
+        return PH15_ERR_NULL;
+    }
+    return ph15_set_mode_pure(&c->params, &c->state, mode);
+}
