@@ -11,7 +11,7 @@
  *   derive/model_code.py  7294158537e2b390
  *   derive/model_sympy.py  1cccec171d6fa845
  *   derive/params.py  15a8acb180c65b99
- *   params/phantom_premium_1_5a.toml  31ed36f15cf961b7
+ *   params/phantom_premium_1_5a.toml  1544530ff5ed46ee
  *
  * License: MIT (see LICENSE). The kernels are emitted by CasADi's code generator,
  * whose output is not copyrighted by CasADi; CasADi runtime snippets are MIT-0.

@@ -1,6 +1,6 @@
 """Published closed forms of the PHANToM model, transcribed from phantom_model.md §2-§3.
 
-Every expression below is a literal transcription of /work/shared/reference/phantom_model.md
+Every expression below is a literal transcription of ../shared/reference/phantom_model.md
 (the section is named on each item) in the symbols of Cavusoglu, Feygin & Tendick (2002)
 ("C02"), with the joint symbols of ``derive.model_sympy`` (``Q``, ``QD``) so that the
 transcriptions can be compared with the derived model. Nothing here is derived: printed
