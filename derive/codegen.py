@@ -11,7 +11,9 @@ then applies a small, documented post-processing pass (``_postprocess``) because
 3. names the scalar types ``casadi_real``/``casadi_int`` behind ``#ifndef`` guards, so a
    double and a float model could not share a translation unit: they are renamed
    ``ph15_gen_real``/``ph15_genf_real`` (typedefs) and ``int``;
-4. exports its ``casadi_sq`` helper: it is made ``static``.
+4. exports its ``casadi_sq`` helper: it is made ``static``;
+5. guards every input read with a NULL test, which costs the sin/cos -> sincos merge in
+   GCC: inputs are read directly, so input pointers must not be NULL (outputs may be).
 
 Every file gets a banner naming its inputs (with hashes), the generator versions, the
 licence, and "generated - do not edit". Output is byte-for-byte reproducible: no dates,
@@ -190,6 +192,11 @@ def _postprocess(text: str, variant: Variant, title: str, is_header: bool) -> st
         flags=re.M,
     )
     text = re.sub(r"^(\w+_real casadi_sq\()", r"static \1", text, flags=re.M)
+    # Inputs are read without CasADi's per-element NULL test (`arg[i]? arg[i][j] : 0`):
+    # the repeated tests make GCC's jump threading split the code so that sin and cos of
+    # one angle are no longer merged into sincos (measured by bench/: 3 sincos instead of
+    # 2 sin + 2 cos + 1 sincos, about 100 fewer instructions). Inputs must be non-NULL.
+    text = re.sub(r"arg\[(\d+)\]\? (arg\[\1\]\[\d+\]) : 0", r"\2", text)
     if variant.real == "float":
         code_start = text.index("*/\n") + 3  # keep the banner's text as it is
         body = text[code_start:]

@@ -4,7 +4,7 @@
  * GENERATED - DO NOT EDIT. Regenerate with `make derive`; `make verify` checks it.
  * Generator: derive/codegen.py with casadi 3.8.2, sympy 1.14.0 (pinned in pyproject.toml).
  * Inputs (sha256):
- *   derive/codegen.py  8352ae7f9d1d635d
+ *   derive/codegen.py  1f0520770d3be5d9
  *   derive/layout.py  8a5bc1ab0a95e2ea
  *   derive/lumped.py  b4da2d7173ed226b
  *   derive/mechanism.py  8b98058697ec7828

@@ -74,3 +74,11 @@ if(PH15_BUILD_TESTS)
     endforeach()
   endforeach()
 endif()
+
+# The README's servo-loop example: built and run as a test so the README cannot rot.
+add_executable(example_servo_loop examples/servo_loop.c)
+target_compile_options(example_servo_loop PRIVATE ${PH15_STRICT})
+target_link_libraries(example_servo_loop PRIVATE ph15)
+if(PH15_BUILD_TESTS)
+  add_test(NAME example_servo_loop COMMAND example_servo_loop)
+endif()

@@ -1,0 +1,13 @@
+/* Entry: coriolis (one of the six per-term functions; takes p) (double). */
+#include "bench.h"
+#include "ph15_gen.h"
+
+double bench_coriolis(int k, double dep) {
+  const bench_state* s = &bench_in[k & (BENCH_NSETS - 1)];
+  double q[3], S[9];
+  q[0] = s->q[0] + 0.0 * dep;
+  q[1] = s->q[1];
+  q[2] = s->q[2];
+  ph15_gen_coriolis_eval(q, s->qd, bench_p, S);
+  return S[0];
+}

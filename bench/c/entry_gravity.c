@@ -1,0 +1,13 @@
+/* Entry: gravity (one of the six per-term functions; takes p) (double). */
+#include "bench.h"
+#include "ph15_gen.h"
+
+double bench_gravity(int k, double dep) {
+  const bench_state* s = &bench_in[k & (BENCH_NSETS - 1)];
+  double q[3], g[3];
+  q[0] = s->q[0] + 0.0 * dep;
+  q[1] = s->q[1];
+  q[2] = s->q[2];
+  ph15_gen_gravity_eval(q, bench_p, g);
+  return g[1];
+}

@@ -1,0 +1,47 @@
+/* Minimal 1 kHz servo loop around the ph15 runtime (the README shows this file).
+ * read_encoders() and write_torques() stand for your host's I/O; here they are a
+ * motionless fake so the example runs anywhere. */
+#include <stdio.h>
+#include <string.h>
+
+#include "ph15/ph15.h"
+
+static void read_encoders(ph15_real q[3]) { q[0] = 0; q[1] = 0; q[2] = 0; }
+static void write_torques(const ph15_real tau[3]) { (void)tau; }
+
+int main(void) {
+    static ph15_controller ctl; /* caller-owned; static, stack or pool: no heap inside */
+    ph15_config cfg;
+    ph15_config_error err;
+    ph15_input in;
+    ph15_output out;
+    ph15_real q[3];
+    uint32_t k;
+
+    ph15_config_default(&cfg);         /* Table I simulation column, law V2, NDOB online */
+    cfg.reference = PH15_REF_SETPOINT; /* hold the tip where it is */
+    cfg.setpoint[0] = 0;
+    cfg.setpoint[1] = 0;
+    cfg.setpoint[2] = 0;
+    if (ph15_init(&ctl, &cfg, &err) != PH15_OK) {
+        fprintf(stderr, "config rejected: %s: %s\n", err.field, err.reason);
+        return 1;
+    }
+    read_encoders(q);
+    ph15_reset(&ctl, q, 0u); /* also the explicit recovery after a fault */
+
+    memset(&in, 0, sizeof in);
+    in.device_ok = 1;
+    for (k = 1; k <= 1000; ++k) { /* your 1 kHz tick */
+        in.sample_id = k;         /* strictly increasing per new encoder sample */
+        in.dt = (ph15_real)1e-3;  /* measured period [s] */
+        read_encoders(in.q);      /* [rad]; q only: velocity is filtered inside */
+        if (ph15_step(&ctl, &in, &out) == PH15_FAULTED) {
+            /* out.tau is the safe reaction (ramp to zero); out.fault says why */
+        }
+        write_torques(out.tau); /* [N m], finite and limited in every status */
+    }
+    printf("tau = %g %g %g N m, status %s\n", (double)out.tau[0], (double)out.tau[1],
+           (double)out.tau[2], ph15_cause_name(out.fault));
+    return 0;
+}
