@@ -1,0 +1,44 @@
+"""The README's promises that a test can check directly."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+README = (REPO / "README.md").read_text()
+
+
+def test_servo_loop_example_is_the_built_file(proof) -> None:
+    """The servo loop shown in the README is byte-for-byte the example that ctest builds
+    and runs (runtime/examples/servo_loop.c)."""
+    m = re.search(
+        r"<!-- servo-loop-example -->\n```c\n(.*?)```\n<!-- /servo-loop-example -->", README, re.S
+    )
+    assert m, "README lacks the marked servo-loop example"
+    assert m.group(1) == (REPO / "runtime/examples/servo_loop.c").read_text()
+    proof.record(f"{m.group(1).count(chr(10))} lines identical")
+
+
+def test_readme_commands_are_make_targets(proof) -> None:
+    """Every `make <target>` the README names is a target of the Makefile."""
+    makefile = (REPO / "Makefile").read_text()
+    targets = set(re.findall(r"^([a-z][a-z-]*):", makefile, re.M))
+    named = set(re.findall(r"`make ([a-z-]+)`", README)) | set(
+        re.findall(r"^make ([a-z-]+)", README, re.M)
+    )
+    missing = sorted(named - targets)
+    assert not missing, f"README names missing make targets: {missing}"
+    proof.record(f"targets named: {', '.join(sorted(named))}")
+
+
+def test_readme_names_existing_tests(proof) -> None:
+    """Every test file and test function the README cites as evidence exists."""
+    cited = re.findall(r"`((?:verify|runtime|sim)/[\w/]+\.py)(?:::(\w+)\*?)?`", README)
+    cited += [(f"verify/{f}", t) for f, t in re.findall(r"`(test_\w+\.py)(?:::(\w+)\*?)?`", README)]
+    assert cited
+    for path, func in cited:
+        text = (REPO / path).read_text()
+        if func:
+            assert f"def {func}" in text, f"{path}::{func} not found"
+    proof.record(f"{len(cited)} citations resolved")
