@@ -6,7 +6,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: all help setup derive derive-check build verify test ctest bench lint clean
+.PHONY: all help setup derive derive-check build verify test ctest sanitize bench lint clean
 
 all: setup derive-check build verify ## main job: set up, check generated/ is fresh, build, run the proofs
 
@@ -37,6 +37,13 @@ build: setup ## build the C runtime (static + shared, double + float) and its te
 ctest: build ## the C tests (cmocka) only
 	cd $(RUNTIME_BUILD) && ctest --output-on-failure
 
+SAN_BUILD := $(BUILD)/runtime-san
+sanitize: ## the C tests once more under ASan + UBSan (float-divide-by-zero, float-cast-overflow)
+	cmake -S runtime -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DPH15_SANITIZE=ON >/dev/null
+	cmake --build $(SAN_BUILD) -j2
+	cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure
+
 verify: setup ## run the proofs and print the proof report
 	@$(call run_pytest,verify -q)
 
@@ -48,7 +55,7 @@ define run_pytest
 	exit $$status
 endef
 
-test: build ## every test (Python proofs and C tests)
+test: build sanitize ## every test (C tests, plain and sanitized; Python proofs and tests)
 	cd $(RUNTIME_BUILD) && ctest --output-on-failure
 	@$(call run_pytest,-q)
 
