@@ -33,6 +33,8 @@ RUNTIME_BUILD := $(BUILD)/runtime
 build: setup ## build the C runtime (static + shared, double + float) and its tests
 	cmake -S runtime -B $(RUNTIME_BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
 	cmake --build $(RUNTIME_BUILD) -j2
+	cmake -S sim -B $(BUILD)/sim -DCMAKE_BUILD_TYPE=Release >/dev/null
+	cmake --build $(BUILD)/sim -j2
 
 ctest: build ## the C tests (cmocka) only
 	cd $(RUNTIME_BUILD) && ctest --output-on-failure
@@ -63,7 +65,7 @@ bench: setup ## performance figures (ratios against baselines measured in the sa
 	$(PY) -m bench
 
 lint: setup ## static checks
-	$(VENV)/bin/ruff check derive verify bench
+	$(VENV)/bin/ruff check derive verify bench sim runtime/python
 
 clean: ## remove build output (keeps .venv and generated/)
 	rm -rf build .pytest_cache .ruff_cache .hypothesis

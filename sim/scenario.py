@@ -8,10 +8,10 @@ runtime's binding) consume them and return a ``sim.log.Log``. Units are SI.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 
 
-class ForceKind(str, Enum):
+class ForceKind(StrEnum):
     """External tip forces (paper eq. 13 and the pHRI hand)."""
 
     NONE = "none"

@@ -72,9 +72,11 @@ void ph15_config_default(ph15_config *cfg) {
     cfg->use_host_qd = 1;
     /* Encoder: 2 pi / (4096 eta) = (1.153, 1.370, 1.370)e-4 rad (phantom_model.md §5). A 1 kHz
      * backward difference turns it into up to 0.137 rad/s of quantisation noise (~0.056 rad/s
-     * rms); a first-order 50 Hz low-pass cuts the rms to ~0.022 rad/s (noise bandwidth
-     * pi/2 * 50 Hz of 500 Hz) for a 3.2 ms lag, far below the impedance (~1.6 Hz) and observer
-     * (L = 9.58 1/s) time scales. MAHI's hardware filters at 50 Hz too. */
+     * rms: the difference of two uniform errors, res / (sqrt 6 T)). That noise is differenced,
+     * i.e. concentrated near Nyquist, so a first-order 50 Hz low-pass cuts it to ~0.010 rad/s
+     * rms, for a lag of 1/(2 pi 50 Hz) = 3.2 ms (+ T/2 from the difference): far below the
+     * impedance (~1.6 Hz) and observer (L = 9.58 1/s) time scales. MAHI's hardware filters at
+     * 50 Hz too. Measured in runtime/python/tests/test_velocity_filter.py. */
     cfg->qd_filter_cutoff_hz = PH15_R(50.0);
     set3(cfg->v_max, PH15_R(10.0), PH15_R(10.0), PH15_R(10.0));
     /* 4 encoder counts of margin per sample */
@@ -181,15 +183,19 @@ static int sym_psd(checker *c, const char *field, const ph15_real A[9]) {
         scale = ph15_max(scale, PH15_FABS(A[i]));
     }
     tol = PH15_R(1e-9) * scale;
-    if (PH15_FABS(A[1] - A[3]) > tol || PH15_FABS(A[2] - A[6]) > tol ||
-        PH15_FABS(A[5] - A[7]) > tol) {
+    /* every test is written so that a NaN (a minor overflowing to Inf - Inf for huge
+     * entries) fails it: a NaN comparison is false and must not let the matrix through */
+    if (!(PH15_FABS(A[1] - A[3]) <= tol) || !(PH15_FABS(A[2] - A[6]) <= tol) ||
+        !(PH15_FABS(A[5] - A[7]) <= tol)) {
         return fail(c, field, "not symmetric");
     }
-    if (A[0] < PH15_R(0.0) || A[4] < PH15_R(0.0) || A[8] < PH15_R(0.0)) {
+    if (!(A[0] >= PH15_R(0.0)) || !(A[4] >= PH15_R(0.0)) || !(A[8] >= PH15_R(0.0))) {
         return fail(c, field, "not positive semi-definite (negative diagonal)");
     }
-    if (A[0] * A[4] - A[1] * A[3] < -tol * scale || A[0] * A[8] - A[2] * A[6] < -tol * scale ||
-        A[4] * A[8] - A[5] * A[7] < -tol * scale || ph15_det3(A) < -tol * scale * scale) {
+    if (!(A[0] * A[4] - A[1] * A[3] >= -tol * scale) ||
+        !(A[0] * A[8] - A[2] * A[6] >= -tol * scale) ||
+        !(A[4] * A[8] - A[5] * A[7] >= -tol * scale) ||
+        !(ph15_det3(A) >= -tol * scale * scale)) {
         return fail(c, field, "not positive semi-definite (negative principal minor)");
     }
     return 1;
@@ -351,6 +357,25 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     enum_in(c, "fault_reaction", cfg->fault_reaction, PH15_REACT_RAMP, PH15_REACT_HOLD);
     nonneg_n(c, "hold_damping", cfg->hold_damping, 3);
 
+    /* derived constants (the same checks as ph15_init, so validate == init) */
+    if (c->ok) {
+        ph15_real pi[PH15_NPI];
+        (void)PH15_GEN_LUMP(cfg->p_model, pi);
+        for (i = 0; i < PH15_NPI; ++i) {
+            if (!ph15_finite(pi[i])) {
+                fail(c, "p_model", "lumped parameters overflow (values too large)");
+                break;
+            }
+        }
+    }
+    if (c->ok) {
+        for (i = 0; i < 3; ++i) {
+            if (!ph15_finite(cfg->ndob_Y[i] / cfg->ndob_Mhat[i])) {
+                fail(c, "ndob_Y", "L = Y / Mhat overflows");
+                break;
+            }
+        }
+    }
     if (c->ok && cfg->ndob_discretization == PH15_NDOB_EULER) {
         for (i = 0; i < 3; ++i) {
             L = cfg->ndob_Y[i] / cfg->ndob_Mhat[i];

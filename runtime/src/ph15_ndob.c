@@ -88,6 +88,12 @@ static void detector(const ph15_params *p, ph15_state *s, ph15_real dt,
         dev2 += d * d;
     }
     dev = PH15_SQRT(dev2);
+    if (s->hands_on < 0) {
+        ph15_copy3(f_hat, s->baseline);
+        ph15_copy3(tau_ndob, s->baseline_tau);
+        s->hands_on = 0;
+        return;
+    }
     if (!s->hands_on) {
         if (dev > cfg->handson_on_N) {
             s->dwell += dt;
@@ -128,8 +134,8 @@ void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
         if (fhat_valid) { /* near a singular pose the detector holds its decision */
             detector(p, s, dt, tau_ndob, f_hat);
         }
-        want = s->hands_on ? PH15_NDOB_OFFLINE : PH15_NDOB_ONLINE;
-        if (s->hands_on) {
+        want = s->hands_on > 0 ? PH15_NDOB_OFFLINE : PH15_NDOB_ONLINE;
+        if (s->hands_on > 0) {
             *flags |= PH15_FLAG_HANDS_ON;
         }
     }

@@ -64,6 +64,14 @@ static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph1
     int i;
     if (valid) {
         velocity(p, s, in, dt, qd, &flags);
+        if (!ph15_finite3(qd)) {
+            /* the numeric fault may have come from the filter state: a non-finite velocity
+             * must not reach the HOLD torque (nor the output); restart the filter at 0 */
+            for (i = 0; i < 3; ++i) {
+                qd[i] = PH15_R(0.0);
+                s->qd_filt[i] = PH15_R(0.0);
+            }
+        }
         s->dt_pending = PH15_R(0.0);
         if (cfg->fault_reaction == PH15_REACT_HOLD) {
             ph15_model_terms m;
@@ -95,6 +103,16 @@ static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph1
     return PH15_FAULTED;
 }
 
+/* The cycle in which a fault latches: run the reaction (whose record entry is this
+ * faulting cycle: status PH15_FAULTED, the cause, the torque actually output), then freeze
+ * the record so it keeps the PH15_RECORD_LEN cycles that led to the fault. */
+static ph15_status latched_reaction(const ph15_params *p, ph15_state *s, const ph15_input *in,
+                                    ph15_output *out) {
+    const ph15_status st = fault_reaction(p, s, in, 0, out);
+    s->record_frozen = 1;
+    return st;
+}
+
 static ph15_status reject(const ph15_params *p, ph15_state *s, const ph15_input *in,
                           int32_t cause, ph15_output *out) {
     const ph15_config *cfg = &p->cfg;
@@ -115,9 +133,7 @@ static ph15_status reject(const ph15_params *p, ph15_state *s, const ph15_input 
     *run += 1;
     if (*run > limit) {
         latch(s, cause);
-        ph15_record_push(s, in, PH15_REJECTED, cause, 0u, s->tau_prev, s->z);
-        s->record_frozen = 1;
-        return fault_reaction(p, s, in, 0, out);
+        return latched_reaction(p, s, in, out);
     }
     /* the held torque keeps acting: its time joins the next accepted interval */
     if (ph15_finite(in->dt) && in->dt > PH15_R(0.0) && in->dt <= cfg->dt_max) {
@@ -150,9 +166,7 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
     }
     if (cause == PH15_CAUSE_DEVICE) {
         latch(s, cause);
-        ph15_record_push(s, in, PH15_FAULTED, cause, 0u, s->tau_prev, s->z);
-        s->record_frozen = 1;
-        return fault_reaction(p, s, in, 0, out);
+        return latched_reaction(p, s, in, out);
     }
     if (cause != PH15_CAUSE_NONE) {
         return reject(p, s, in, cause, out);
@@ -192,11 +206,16 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
     }
     ph15_walls(p, &m, in->q, qd, xd, tau, &flags);
 
-    /* frozen encoder: q bit-identical while a net torque well above friction acts */
+    /* Frozen encoder: q bit-identical while the impedance law itself (the torque beyond
+     * gravity and beyond the disturbance compensation) pushes with more than frozen_tau.
+     * A load carried by the NDOB or a tool at rest is not such a torque: a robot at rest
+     * reads a constant q legitimately. Limits: a frozen encoder on a robot that should
+     * stay still is not detectable without a second sensor (reliability.md). */
     frozen = in->q[0] == s->q_prev[0] && in->q[1] == s->q_prev[1] && in->q[2] == s->q_prev[2];
     net = PH15_R(0.0);
     for (i = 0; i < 3; ++i) {
-        net = ph15_max(net, PH15_FABS(s->tau_prev[i] - (cfg->gravity_off ? PH15_R(0.0) : m.g[i])));
+        const ph15_real g = cfg->gravity_off ? PH15_R(0.0) : m.g[i];
+        net = ph15_max(net, PH15_FABS(s->tau_prev[i] - g + s->comp_prev[i]));
     }
     s->frozen_t = (frozen && net > cfg->frozen_tau) ? s->frozen_t + dt : PH15_R(0.0);
 
@@ -207,10 +226,8 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
         latch(s, PH15_CAUSE_ENCODER_FROZEN);
     }
     if (s->fault != PH15_CAUSE_NONE) {
-        ph15_record_push(s, in, PH15_FAULTED, s->fault, flags, s->tau_prev, s->z);
-        s->record_frozen = 1;
         s->time -= dt; /* the faulting sample is not an accepted cycle */
-        return fault_reaction(p, s, in, 0, out);
+        return latched_reaction(p, s, in, out);
     }
 
     ph15_limit_torque(p, s->tau_prev, dt, tau, &flags);
@@ -297,6 +314,7 @@ ph15_status ph15_reset_pure(const ph15_params *params, const ph15_real q[3],
     s->last_id = sample_id;
     s->mode_request = cfg->ndob_mode;
     s->mode_active = cfg->ndob_mode == PH15_NDOB_AUTO ? PH15_NDOB_ONLINE : cfg->ndob_mode;
+    s->hands_on = cfg->ndob_mode == PH15_NDOB_AUTO ? -1 : 0;
     s->fault = PH15_CAUSE_NONE;
     s->blend_t = cfg->blend_time; /* no blend pending */
     s->dt_cached = PH15_R(-1.0);
@@ -329,10 +347,10 @@ ph15_status ph15_set_mode_pure(const ph15_params *params, ph15_state *s, int32_t
     }
     s->mode_request = mode;
     if (mode == PH15_NDOB_AUTO) {
-        s->hands_on = 0;
+        /* -1: the detector starts its baselines from the next estimate (a static load
+         * present at the switch is not a hand) */
+        s->hands_on = -1;
         s->dwell = PH15_R(0.0);
-        /* start the baselines from what is compensated now */
-        ph15_copy3(s->comp_prev, s->baseline_tau);
     }
     return PH15_OK;
 }

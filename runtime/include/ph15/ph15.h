@@ -214,7 +214,7 @@ typedef struct ph15_config {
     int32_t max_invalid_cycles;  /**< consecutive invalid samples tolerated (R-REJECT) */
     int32_t max_stale_cycles;    /**< consecutive stale/reordered samples tolerated */
     int32_t max_dt_cycles;       /**< consecutive dt rejections tolerated */
-    ph15_real frozen_tau;        /**< [N m] net torque above which a frozen q is a fault */
+    ph15_real frozen_tau;        /**< [N m] law torque beyond gravity + compensation above which a frozen q is a fault */
     ph15_real frozen_time;       /**< [s] how long q may stay bit-identical under that torque */
     int32_t fault_reaction;      /**< ph15_fault_reaction */
     ph15_real hold_damping[3];   /**< [N m s/rad] joint damping of PH15_REACT_HOLD */
@@ -302,7 +302,7 @@ typedef struct ph15_state {
     int32_t invalid_run;    /**< consecutive invalid samples */
     int32_t stale_run;      /**< consecutive stale/reordered samples */
     int32_t dt_run;         /**< consecutive dt rejections */
-    int32_t hands_on;       /**< detector state */
+    int32_t hands_on;       /**< detector: 1 hand on, 0 off, -1 baselines start next cycle */
     int32_t record_head;    /**< next slot of the ring buffer */
     int32_t record_count;   /**< valid entries (<= PH15_RECORD_LEN) */
     int32_t record_frozen;  /**< 1 once a fault latched: the record is kept */

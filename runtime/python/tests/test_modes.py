@@ -1,0 +1,170 @@
+"""NDOB compensation modes in closed loop (Fig. 1, Sec. IV): bumpless explicit switches
+mid-motion, and the hands-on detector of PH15_NDOB_AUTO (beyond the paper) against a
+simulated hand.
+
+Plant: the generated model (derive.cmodel) with a 22 g tip payload the controller's
+p_model does not know, RK4 at the 1 ms servo period, torque held (ZOH), external forces
+through Jᵀ F.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ph15rt import binding, sim
+from verify import support
+
+DT = 1e-3
+PAYLOAD = 0.022
+M = binding.NdobMode
+
+
+# --------------------------------------------------------------------------------------
+# (d) explicit switches
+# --------------------------------------------------------------------------------------
+
+#: ONLINE -> OFFLINE -> ONLINE -> OFF -> ONLINE at arbitrary instants; the last switch
+#: arrives 25 ms into the 50 ms blend of the previous one.
+SWITCHES = ((1.2345, M.OFFLINE), (2.0712, M.ONLINE), (2.9003, M.OFF), (2.9251, M.ONLINE))
+T_END = 4.0
+
+
+def test_mode_switches_bumpless_mid_motion(plant_model, proof):
+    """During the eq.-12 circle (law V2, NDOB ONLINE, unmodelled 22 g payload), switching
+    ONLINE→OFFLINE→ONLINE→OFF→ONLINE (one switch mid-blend) never steps the torque: every
+    per-cycle change stays within dtau_max·dt without the rate limiter acting, and the
+    compensation moves at most (dt/blend_time)|target − from| + |Δtarget| per cycle, starting
+    from exactly the value applied before the switch."""
+    cfg = binding.Controller.config_default()
+    cfg.reference = binding.Reference.CIRCLE
+    c = binding.Controller(cfg)
+    plant = plant_model.plant(support.pvec("cavusoglu2002", payload=PAYLOAD), np.zeros(3))
+    c.reset(plant.q)
+    ticks: list[int] = []
+
+    def on_tick(k, t, ctrl):
+        for ts, mode in SWITCHES:
+            if t - DT / 2 <= ts < t + DT / 2:
+                ctrl.set_mode(mode)
+                ticks.append(k)
+
+    log = sim.simulate(c, plant, round(T_END / DT), on_tick=on_tick)
+    assert np.all(log.status == binding.Status.OK) and len(ticks) == len(SWITCHES)
+    tau, comp, nd = (log.out[n] for n in ("tau", "tau_comp", "tau_ndob"))
+    flags, modes = log.out["flags"], log.out["ndob_mode"]
+    step_max = binding.to_array(cfg.dtau_max) * DT
+    dtau = np.abs(np.diff(tau, axis=0))
+    assert np.all(dtau <= step_max * (1 + 1e-12))
+    nb = round(float(cfg.blend_time) / DT)
+    rate = DT / float(cfg.blend_time)
+    dcomp = np.abs(np.diff(comp, axis=0))  # dcomp[k-1] = |comp[k] - comp[k-1]|
+    for i, ((_, mode), ks) in enumerate(zip(SWITCHES, ticks, strict=True)):
+        end = min(ks + nb + 2, ticks[i + 1] if i + 1 < len(ticks) else len(comp))
+        assert modes[ks] == mode and modes[ks - 1] != mode
+        frm = comp[ks - 1]
+        assert np.array_equal(comp[ks], frm)  # the switch cycle applies the old value
+        if mode == M.ONLINE:
+            target = nd[ks - 1:end]
+        elif mode == M.OFFLINE:
+            target = np.repeat(nd[ks][None, :], end - ks + 1, axis=0)  # c captured now
+        else:
+            target = np.zeros((end - ks + 1, 3))
+        k = np.arange(ks, end)
+        bound = rate * np.abs(target[1:] - frm) + np.abs(np.diff(target, axis=0)) + 1e-15
+        assert np.all(dcomp[k - 1] <= bound), (mode.name, (dcomp[k - 1] - bound).max())
+        assert not np.any(flags[ks:end] & binding.Flag.RATE_LIMITED)
+        assert np.all(flags[ks:min(end, ks + nb)] & binding.Flag.BLENDING)
+        if end == ks + nb + 2:  # blend completed: compensation on its target
+            np.testing.assert_allclose(comp[end - 1], target[-1], rtol=0, atol=1e-15)
+        normal = dcomp[ks - 200:ks - 1].max()
+        proof.record(
+            f"t = {log.t[ks]:.3f} s → {mode.name}: max |Δτ| {dtau[ks - 1:end].max():.2e} N m "
+            f"per cycle (limit {step_max.max():.2e}), max |Δτ_comp| {dcomp[k - 1].max():.2e} "
+            f"(bound {bound.max():.2e}; 200 ms before: {normal:.2e}), |target − from| "
+            f"{np.abs(target[1:] - frm).max():.3e}"
+        )
+    steady = dtau[1000:].max()
+    proof.record(f"largest per-cycle torque change after the start transient: {steady:.2e} N m;"
+                 f" over the whole run {dtau.max():.2e} (start, rate-limited)")
+
+
+# --------------------------------------------------------------------------------------
+# (e) hands-on detector
+# --------------------------------------------------------------------------------------
+
+Q_START = np.array([-0.35, 0.1, 0.3])
+PUSH = np.array([1.0, 0.0, 0.0])  # [N] along x
+T_ON, T_OFF, T_RUN = 1.5, 2.5, 4.0
+
+
+def _handson_run(plant_model, noisy: bool):
+    cfg = binding.Controller.config_default()
+    binding.assign(cfg.K, np.zeros(9))  # Table I pHRI column: K = 0, D = 7.5 I
+    binding.assign(cfg.D, 7.5 * np.eye(3))
+    cfg.ndob_mode = M.AUTO
+    c = binding.Controller(cfg)
+    plant = plant_model.plant(support.pvec("cavusoglu2002", payload=PAYLOAD), Q_START)
+    res = np.array(support.robot().device.joint_resolution)
+    rng = np.random.default_rng(11)
+    sensor = None
+    if noisy:  # encoder: whole counts, +-1 count of noise; velocity from the filter
+        def sensor(k, q):
+            return sim.quantise(q, res, rng.integers(-1, 2, 3))
+    c.reset(Q_START if sensor is None else sensor(0, Q_START))
+
+    def force(t):
+        return PUSH if T_ON - 1e-9 <= t < T_OFF - 1e-9 else None
+
+    log = sim.simulate(c, plant, round(T_RUN / DT), sensor=sensor, force=force,
+                       host_qd=not noisy)
+    return log, cfg
+
+
+@pytest.mark.parametrize("noisy", [False, True], ids=["exact", "encoder_noise"])
+def test_handson_detector_latency_no_chatter(noisy, plant_model, proof):
+    """With pHRI gains (K = 0, D = 7.5 I), 22 g payload and PH15_NDOB_AUTO, a 1 N push along
+    x for 1 s switches the compensation to OFFLINE once and back ONLINE once (no chatter,
+    also with ±1 encoder count of noise and filtered velocity); each latency is at least the
+    dwell time and within a quarter observer time constant (0.25/L) of the first-order
+    prediction dwell + ln(...)/L; HANDS_ON is flagged exactly while OFFLINE."""
+    log, cfg = _handson_run(plant_model, noisy)
+    assert np.all(log.status == binding.Status.OK)
+    modes, flags = log.out["ndob_mode"], log.out["flags"]
+    sw = np.nonzero(np.diff(modes))[0] + 1
+    assert len(sw) == 2, [(log.t[k], modes[k]) for k in sw]
+    assert modes[sw[0]] == M.OFFLINE and modes[sw[1]] == M.ONLINE
+    L = float(cfg.ndob_Y[0] / cfg.ndob_Mhat[0])
+    f, on_n, off_n = float(np.linalg.norm(PUSH)), float(cfg.handson_on_N), float(
+        cfg.handson_off_N)
+    dwell_on, dwell_off = float(cfg.handson_dwell_on), float(cfg.handson_dwell_off)
+    # first-order estimate of a step force: |f_hat - baseline| = f (1 - e^{-L t}) crosses
+    # on_N at ln(f / (f - on_N)) / L; after release it decays as f e^{-L t} to off_N
+    pred_on = dwell_on + np.log(f / (f - on_n)) / L
+    pred_off = dwell_off + np.log(f / off_n) / L
+    lat_on = log.t[sw[0]] - T_ON
+    lat_off = log.t[sw[1]] - T_OFF
+    # tolerance: the hand-driven motion adds transients L·M_x·Δv ~ 0.1 N to the estimate
+    # (M_x ~ 0.1 kg apparent mass, Δv ~ f/D = 0.13 m/s), i.e. ~ln(1.1)/L = 10 ms; 0.25/L = 26 ms
+    tol = 0.25 / L
+    assert dwell_on <= lat_on and abs(lat_on - pred_on) <= tol, lat_on
+    assert dwell_off <= lat_off and abs(lat_off - pred_off) <= tol, lat_off
+    walls = binding.Flag.WORKSPACE | binding.Flag.JOINT_WALL | binding.Flag.SATURATED
+    assert not np.any(flags & walls)  # nothing but the hand and the payload acts
+    hands = (flags & binding.Flag.HANDS_ON) != 0
+    assert np.array_equal(hands, modes == M.OFFLINE)
+    x = log.out["x"]
+    moved = np.linalg.norm(x[sw[1]] - x[round(T_ON / DT)])
+    k_rest = sw[1] + 200
+    drift = np.linalg.norm(x[-1] - x[k_rest])
+    fhat = log.out["f_hat"][round(T_OFF / DT) - 1]
+    label = "±1 count noise, filtered qd" if noisy else "exact q, host qd"
+    proof.record(
+        f"{label}: OFFLINE after {lat_on * 1e3:.0f} ms (dwell {dwell_on * 1e3:.0f}, predicted "
+        f"{pred_on * 1e3:.1f} ± {tol * 1e3:.0f}), ONLINE {lat_off * 1e3:.0f} ms after release "
+        f"(dwell {dwell_off * 1e3:.0f}, predicted {pred_off * 1e3:.1f} ± {tol * 1e3:.0f}); "
+        f"2 switches; f_hat at release {np.array2string(fhat, precision=3)} N"
+    )
+    proof.record(f"{label}: the hand moved the tip {moved * 1e3:.1f} mm; drift in the "
+                 f"{log.t[-1] - log.t[k_rest]:.1f} s after re-engaging ONLINE "
+                 f"{drift * 1e3:.2f} mm")
