@@ -1,4 +1,4 @@
-"""pytest plugin that turns the verify/ suite into a proof report.
+"""pytest plugin (registered by the root conftest.py) that turns the suite into a proof report.
 
 Every test states its claim in its docstring; tests record what they measured through the
 ``proof`` fixture. At the end of the session the report lists each claim with its outcome

@@ -1,0 +1,1750 @@
+/*
+ * test_faults.c - fault injection into the closed loop, reliability.md part (b) rows 1-12
+ * (plus device error, internal non-finite values and the fault record), for the safe
+ * reactions R-REJECT, R-RAMP and R-HOLD defined there.
+ *
+ * The loop: a simulated PHANToM (plant.h: the generated model integrated with RK4 at
+ * 0.25 ms substeps) carrying a 200 g scope/camera that the controller's model knows, so
+ * every joint but the turret carries a gravity load and a ramp to zero is long enough to
+ * be observed; the default controller (law V2, NDOB ONLINE) tracks a 2 cm, 1 Hz circle
+ * (REF_INPUT) so the torque changes every cycle and "held exactly" is meaningful.
+ *
+ * Latency convention (printed by the tests, cited in the report): detection = the first
+ * bad sample is rejected in the same cycle it arrives (0 cycles); "latched after n" = the
+ * n-th consecutive bad sample returns PH15_FAULTED.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <cmocka.h>
+
+#include "plant.h"
+
+#define PAYLOAD_KG PH15_R(0.2)
+
+/* encoder resolution 2 pi / (4096 eta) (phantom_model.md §5, ph15_config.c) */
+static const ph15_real k_enc_res[3] = {PH15_R(1.153e-4), PH15_R(1.370e-4), PH15_R(1.370e-4)};
+
+static sim g_warm;      /* RAMP, filtered velocity (qd_valid = 0) */
+static sim g_warm_hqd;  /* RAMP, host velocity (qd_valid = 1) */
+static sim g_warm_hold; /* HOLD reaction, host velocity */
+static sim S, R;        /* working copies */
+
+static void loaded_config(ph15_config *cfg, ph15_real pi_plant[PH15_NPI]) {
+    ph15_config_default(cfg);
+    cfg->p_model[PH15_P_PAYLOAD_MASS] = PAYLOAD_KG; /* a known payload */
+    t_lump(cfg->p_model, pi_plant);
+}
+
+static void make_warm(sim *w, int reaction, int host_qd) {
+    ph15_config cfg;
+    ph15_real pi[PH15_NPI];
+    loaded_config(&cfg, pi);
+    cfg.fault_reaction = reaction;
+    assert_int_equal(sim_init(w, &cfg, t_pose(), pi), PH15_OK);
+    w->host_qd = host_qd;
+    w->ref_R = PH15_R(0.02);
+    w->ref_w = PH15_R(6.283185307179586);
+    assert_int_equal(sim_run(w, 600), 0);
+    assert_true(t_output_finite(&w->out));
+}
+
+static int group_setup(void **state) {
+    (void)state;
+    make_warm(&g_warm, PH15_REACT_RAMP, 0);
+    make_warm(&g_warm_hqd, PH15_REACT_RAMP, 1);
+    make_warm(&g_warm_hold, PH15_REACT_HOLD, 1);
+    return 0;
+}
+
+/* --- injection ------------------------------------------------------------------ */
+
+enum { TGT_NONE, TGT_Q, TGT_QD, TGT_XD, TGT_XDD, TGT_XDDD, TGT_DT };
+
+static const char *tgt_name(int tgt) {
+    static const char *const names[] = {"none", "q", "qd", "x_d", "xd_d", "xdd_d", "dt"};
+    return names[tgt];
+}
+
+static void inject(ph15_input *in, int tgt, int j, ph15_real v) {
+    switch (tgt) {
+    case TGT_Q: in->q[j] = v; break;
+    case TGT_QD: in->qd[j] = v; break;
+    case TGT_XD: in->x_d[j] = v; break;
+    case TGT_XDD: in->xd_d[j] = v; break;
+    case TGT_XDDD: in->xdd_d[j] = v; break;
+    case TGT_DT: in->dt = v; break;
+    default: break;
+    }
+}
+
+static ph15_status tick_injected(sim *s, int tgt, int j, ph15_real v) {
+    sim_prepare(s);
+    inject(&s->in, tgt, j, v);
+    return sim_commit(s);
+}
+
+static const ph15_config *cfg_of(const sim *s) { return &s->c.params.cfg; }
+
+/* One bad sample: R-REJECT. The previous torque is held bit for bit, the cause is
+ * reported, the rejection is counted, no fault latches, the next good sample is used. */
+static void expect_single_reject(const sim *warm, int tgt, int j, ph15_real v, int32_t cause) {
+    ph15_real held[3];
+    uint32_t rejected0;
+    ph15_status st;
+    S = *warm;
+    ph15_copy3(S.out.tau, held);
+    rejected0 = S.c.state.rejected;
+    st = tick_injected(&S, tgt, j, v);
+    if (st != PH15_REJECTED || S.out.reject_cause != cause) {
+        print_error("%s[%d] = %g: status %s cause %s, expected PH15_REJECTED %s\n", tgt_name(tgt),
+                    j, (double)v, ph15_status_name(st), ph15_cause_name(S.out.reject_cause),
+                    ph15_cause_name(cause));
+        fail();
+    }
+    assert_true(t_bits_equal3(S.out.tau, held));
+    assert_int_equal(S.out.fault, PH15_CAUSE_NONE);
+    assert_int_equal(S.out.rejected, rejected0 + 1u);
+    assert_int_equal(S.c.state.rejected, rejected0 + 1u);
+    assert_true(t_output_finite(&S.out));
+    assert_int_equal(sim_tick(&S), PH15_OK);
+    assert_true(t_output_finite(&S.out));
+    assert_true(t_rate_ok(cfg_of(&S), held, S.out.tau, 2.0 * (double)T_DT));
+}
+
+/* The fault record: ph15_record_copy returns the last <= 50 cycles oldest first, equal
+ * (sample id, status, cause, dt, q, tau bit for bit) to what the test logged, ending with
+ * the faulting cycle (status PH15_FAULTED, the fault's cause). */
+static void check_record_at_fault(const sim *s, uint32_t fault_index) {
+    ph15_record rec[PH15_RECORD_LEN + 4];
+    const int32_t n = ph15_record_copy(&s->c.state, rec, PH15_RECORD_LEN + 4);
+    const int32_t expect_n =
+        fault_index + 1u < (uint32_t)PH15_RECORD_LEN ? (int32_t)fault_index + 1 : PH15_RECORD_LEN;
+    int32_t i;
+    assert_int_equal(n, expect_n);
+    for (i = 0; i < n; ++i) {
+        const uint32_t at = fault_index - (uint32_t)(n - 1) + (uint32_t)i;
+        const ph15_record *e = &s->log[at % SIM_LOG_LEN];
+        if (rec[i].sample_id != e->sample_id || rec[i].status != e->status ||
+            rec[i].cause != e->cause || memcmp(&rec[i].dt, &e->dt, sizeof(e->dt)) != 0 ||
+            !t_bits_equal3(rec[i].q, e->q) || !t_bits_equal3(rec[i].tau, e->tau)) {
+            print_error("record[%d]: id %u status %d cause %d; logged id %u status %d cause %d\n",
+                        (int)i, (unsigned)rec[i].sample_id, (int)rec[i].status, (int)rec[i].cause,
+                        (unsigned)e->sample_id, (int)e->status, (int)e->cause);
+            fail();
+        }
+    }
+    assert_int_equal(rec[n - 1].status, PH15_FAULTED);
+    assert_int_equal(rec[n - 1].cause, s->c.state.fault);
+}
+
+/* Explicit recovery: ph15_reset clears the fault and the record; the torque restarts
+ * from zero (first command within one rate-limit step of 0) and the counters from 0. */
+static void check_reset_recovers(sim *s) {
+    ph15_record rec[4];
+    const ph15_config *cfg = cfg_of(s);
+    int i;
+    assert_int_equal(sim_reset(s), PH15_OK);
+    assert_int_equal(s->c.state.fault, PH15_CAUSE_NONE);
+    assert_int_equal(ph15_record_copy(&s->c.state, rec, 4), 0);
+    assert_int_equal(sim_tick(s), PH15_OK);
+    assert_int_equal(s->out.fault, PH15_CAUSE_NONE);
+    assert_int_equal(s->out.cycles, 1u);
+    assert_int_equal(s->out.rejected, 0u);
+    for (i = 0; i < 3; ++i) {
+        assert_true(t_abs(s->out.tau[i]) <= (double)(cfg->dtau_max[i] * T_DT) * (1.0 + 1e-6));
+    }
+}
+
+/* Feed bad samples until the fault latches; the first n - 1 are rejected with the torque
+ * held bit for bit. Returns n (the sample that latched) and checks the first reaction
+ * step and the record. */
+static int expect_latch(sim *s, int tgt, int j, ph15_real v, int32_t cause, int max_n) {
+    ph15_real held[3];
+    int n;
+    ph15_copy3(s->out.tau, held);
+    for (n = 1; n <= max_n; ++n) {
+        const ph15_status st = tick_injected(s, tgt, j, v);
+        assert_true(t_output_finite(&s->out));
+        assert_true(t_within_limits(cfg_of(s), s->out.tau));
+        if (st == PH15_FAULTED) {
+            if (s->out.fault != cause) {
+                print_error("%s[%d] = %g: fault %s, expected %s\n", tgt_name(tgt), j, (double)v,
+                            ph15_cause_name(s->out.fault), ph15_cause_name(cause));
+                fail();
+            }
+            /* the reaction starts from the held torque, within one rate-limit step */
+            assert_true(t_rate_ok(cfg_of(s), held, s->out.tau, (double)cfg_of(s)->dt_nominal));
+            check_record_at_fault(s, s->n_log - 1u);
+            return n;
+        }
+        assert_int_equal(st, PH15_REJECTED);
+        assert_int_equal(s->out.reject_cause, cause);
+        assert_true(t_bits_equal3(s->out.tau, held));
+    }
+    print_error("%s[%d] = %g: no fault after %d samples\n", tgt_name(tgt), j, (double)v, max_n);
+    fail();
+    return -1;
+}
+
+/* The latched reaction over `cycles` further samples (bad ones if tgt != TGT_NONE, good
+ * ones otherwise). RAMP: every joint's torque moves toward 0 by at most dtau_max dt per
+ * cycle, never changes sign, reaches exactly 0 within ceil(|tau| / step) + 1 cycles and
+ * stays there. HOLD: the torque equals the rate-limited approach to g(q_last_valid) -
+ * hold_damping qd (qd = 0 and the last valid q when the sample is bad). In both: status
+ * FAULTED with the first cause, finite, within limits, never at a limit, and the record
+ * frozen. */
+static void check_reaction(sim *s, int tgt, int j, ph15_real v, int cycles) {
+    const ph15_config *cfg = cfg_of(s);
+    const int32_t cause = s->c.state.fault;
+    ph15_record rec0[PH15_RECORD_LEN], rec1[PH15_RECORD_LEN];
+    const int32_t n0 = ph15_record_copy(&s->c.state, rec0, PH15_RECORD_LEN);
+    int n_zero = 0, k, i;
+    for (i = 0; i < 3; ++i) {
+        const double step = (double)(cfg->dtau_max[i] * cfg->dt_nominal);
+        const int n = (int)ceil(t_abs(s->out.tau[i]) / step) + 1;
+        n_zero = n > n_zero ? n : n_zero;
+    }
+    for (k = 1; k <= cycles; ++k) {
+        ph15_real prev[3], target[3], g_last[3];
+        double dt_eff;
+        int valid;
+        ph15_status st;
+        ph15_copy3(s->out.tau, prev);
+        sim_prepare(s);
+        inject(&s->in, tgt, j, v);
+        valid = ph15_check_input(&s->c.params, &s->c.state, &s->in) == PH15_CAUSE_NONE;
+        dt_eff = valid ? (double)(s->in.dt + s->c.state.dt_pending) : (double)cfg->dt_nominal;
+        ph15_copy3(s->c.state.g_hold, g_last);
+        st = sim_commit(s);
+        assert_int_equal(st, PH15_FAULTED);
+        assert_int_equal(s->out.fault, cause);
+        assert_true(t_output_finite(&s->out));
+        assert_true(t_within_limits(cfg, s->out.tau));
+        assert_false(t_at_a_limit(cfg, s->out.tau));
+        assert_true(t_rate_ok(cfg, prev, s->out.tau, dt_eff));
+        if (cfg->fault_reaction == PH15_REACT_RAMP) {
+            for (i = 0; i < 3; ++i) {
+                assert_true(t_abs(s->out.tau[i]) <= t_abs(prev[i]));
+                assert_true((double)s->out.tau[i] * (double)prev[i] >= 0.0);
+                if (k >= n_zero) {
+                    assert_true(s->out.tau[i] == PH15_R(0.0));
+                }
+            }
+        } else {
+            if (valid) {
+                ph15_model_terms m;
+                t_model(s->c.params.pi_model, s->in.q, s->out.qd, &m);
+                for (i = 0; i < 3; ++i) {
+                    target[i] = m.g[i] - cfg->hold_damping[i] * s->out.qd[i];
+                }
+            } else {
+                for (i = 0; i < 3; ++i) {
+                    target[i] = g_last[i]; /* qd = 0 without a valid sample */
+                }
+            }
+            for (i = 0; i < 3; ++i) {
+                const double step = (double)cfg->dtau_max[i] * dt_eff;
+                const double lo = (double)prev[i] - step, hi = (double)prev[i] + step;
+                const double t = (double)target[i];
+                const double expect = t < lo ? lo : (t > hi ? hi : t);
+                const double slack = 8.0 * T_EPS * (fabs(expect) + step);
+                assert_true(fabs((double)s->out.tau[i] - expect) <= slack);
+            }
+        }
+    }
+    /* the record stopped at the fault */
+    assert_int_equal(ph15_record_copy(&s->c.state, rec1, PH15_RECORD_LEN), n0);
+    assert_memory_equal(rec0, rec1, (size_t)n0 * sizeof(ph15_record));
+}
+
+/* Full persistent-fault scenario from a warm snapshot: latch, react, check the record,
+ * recover by ph15_reset. Returns the latch count n. */
+static int persistent(const sim *warm, int tgt, int j, ph15_real v, int32_t cause, int max_n) {
+    int n;
+    S = *warm;
+    n = expect_latch(&S, tgt, j, v, cause, max_n);
+    check_reaction(&S, tgt, j, v, 60);
+    check_reset_recovers(&S);
+    return n;
+}
+
+/* --- row 1: q --------------------------------------------------------------------- */
+
+typedef struct bad_value {
+    ph15_real v;
+    int32_t cause;
+    const char *name;
+} bad_value;
+
+static int q_bad_values(const ph15_config *cfg, int j, bad_value out[12]) {
+    int n = 0;
+    out[n++] = (bad_value){t_qnan(), PH15_CAUSE_Q_NONFINITE, "qNaN"};
+    out[n++] = (bad_value){t_snan(), PH15_CAUSE_Q_NONFINITE, "sNaN"};
+    out[n++] = (bad_value){t_neg_nan(), PH15_CAUSE_Q_NONFINITE, "-NaN"};
+    out[n++] = (bad_value){t_inf(), PH15_CAUSE_Q_NONFINITE, "+Inf"};
+    out[n++] = (bad_value){-t_inf(), PH15_CAUSE_Q_NONFINITE, "-Inf"};
+    out[n++] = (bad_value){T_BIG, PH15_CAUSE_Q_RANGE, "+1e308"};
+    out[n++] = (bad_value){-T_BIG, PH15_CAUSE_Q_RANGE, "-1e308"};
+    out[n++] = (bad_value){cfg->q_max[j] + cfg->q_plausible_margin + PH15_R(1e-3),
+                           PH15_CAUSE_Q_RANGE, "above range"};
+    out[n++] = (bad_value){cfg->q_min[j] - cfg->q_plausible_margin - PH15_R(1e-3),
+                           PH15_CAUSE_Q_RANGE, "below range"};
+    return n;
+}
+
+/* Claim (row 1, single cycle): NaN (quiet, signalling, negative), +-Inf, +-1e308 (float:
+ * +-3e38) and values beyond the joint range + plausibility margin in any one element of q
+ * are rejected in the cycle they arrive (R-REJECT): previous torque held bit for bit,
+ * cause q_nonfinite / q_range, counted; the next good sample is used. */
+static void test_row01_q_single_cycle(void **unused) {
+    bad_value bad[12];
+    int j, b, n, cases = 0;
+    (void)unused;
+    for (j = 0; j < 3; ++j) {
+        n = q_bad_values(cfg_of(&g_warm), j, bad);
+        for (b = 0; b < n; ++b) {
+            expect_single_reject(&g_warm, TGT_Q, j, bad[b].v, bad[b].cause);
+            cases += 1;
+        }
+    }
+    print_message("row 1 single: %d cases rejected in the same cycle (0 cycles latency)\n", cases);
+}
+
+/* Claim (row 1, persistent): two consecutive bad q samples latch PH15_FAULTED with
+ * out.fault = the cause (the first is rejected with the torque held); the RAMP reaction
+ * then takes every torque to exactly 0 at <= dtau_max dt per cycle without a sign change;
+ * a NaN never turns into a torque limit; the record holds the last 50 cycles ending at the
+ * faulting one and stops changing; ph15_reset recovers with torque from 0. */
+static void test_row01_q_persistent_ramp(void **unused) {
+    bad_value bad[12];
+    int j, b, n;
+    (void)unused;
+    for (j = 0; j < 3; ++j) {
+        n = q_bad_values(cfg_of(&g_warm), j, bad);
+        for (b = 0; b < n; ++b) {
+            const int latch = persistent(&g_warm, TGT_Q, j, bad[b].v, bad[b].cause, 5);
+            assert_int_equal(latch, cfg_of(&g_warm)->max_invalid_cycles + 1);
+        }
+    }
+    print_message("row 1 persistent: fault latched by bad sample #%d (max_invalid_cycles = %d)\n",
+                  cfg_of(&g_warm)->max_invalid_cycles + 1,
+                  (int)cfg_of(&g_warm)->max_invalid_cycles);
+}
+
+/* Claim (row 1): subnormal joint angles (the smallest and the largest subnormal, either
+ * sign, in each element and in all at once, for 300 cycles) are valid input: accepted
+ * (PH15_OK) with finite, limited output, and the mean step time stays below a tenth of
+ * the servo period (no deadline blow-up). Run at the home pose, where q ~ 0 is physical. */
+static void test_row01_q_subnormal_accepted(void **unused) {
+    ph15_config cfg;
+    ph15_real pi[PH15_NPI];
+    const ph15_real home[3] = {0, 0, 0};
+    const ph15_real subs[4] = {t_subnormal_min(), -t_subnormal_min(), t_subnormal_max(),
+                               -t_subnormal_max()};
+    int j, b, k;
+    (void)unused;
+    assert_true(fpclassify(subs[0]) == FP_SUBNORMAL && fpclassify(subs[2]) == FP_SUBNORMAL);
+    ph15_config_default(&cfg); /* unloaded: the arm stays within counts of home */
+    (void)pi;
+    assert_int_equal(sim_init(&R, &cfg, home, NULL), PH15_OK);
+    assert_int_equal(sim_run(&R, 1000), 0);
+    for (j = 0; j < 4; ++j) {
+        for (b = 0; b < 4; ++b) {
+            S = R;
+            for (k = 0; k < 300; ++k) {
+                sim_prepare(&S);
+                if (j < 3) {
+                    S.in.q[j] = subs[b];
+                } else {
+                    S.in.q[0] = S.in.q[1] = S.in.q[2] = subs[(b + k) % 4];
+                }
+                if (sim_commit(&S) != PH15_OK) {
+                    print_error("subnormal case %d/%d cycle %d: %s\n", j, b, k,
+                                ph15_cause_name(S.out.reject_cause));
+                    fail();
+                }
+                assert_true(t_output_finite(&S.out));
+                assert_true(t_within_limits(&cfg, S.out.tau));
+            }
+        }
+    }
+    /* cost: interleaved blocks of 200 steps with all-subnormal and with normal q (plant
+     * held, so only ph15_step is timed); interleaving cancels load drift on a shared host */
+    {
+        static sim A, B;
+        clock_t t_sub = 0, t_norm = 0;
+        int blk;
+        A = R;
+        B = R;
+        A.pl.blocked = B.pl.blocked = 1;
+        for (blk = 0; blk < 25; ++blk) {
+            const clock_t c0 = clock();
+            clock_t c1, c2;
+            for (k = 0; k < 200; ++k) {
+                sim_prepare(&A);
+                A.in.q[0] = A.in.q[1] = A.in.q[2] = subs[k % 4];
+                assert_int_equal(sim_commit(&A), PH15_OK);
+            }
+            c1 = clock();
+            for (k = 0; k < 200; ++k) {
+                sim_prepare(&B);
+                B.in.q[0] = R.in.q[0] + (ph15_real)(k % 4) * PH15_R(1e-6);
+                B.in.q[1] = R.in.q[1];
+                B.in.q[2] = R.in.q[2];
+                assert_int_equal(sim_commit(&B), PH15_OK);
+            }
+            c2 = clock();
+            t_sub += c1 - c0;
+            t_norm += c2 - c1;
+        }
+        {
+            const double us_sub = 1e6 * (double)t_sub / (double)CLOCKS_PER_SEC / 5000.0;
+            const double us_norm = 1e6 * (double)t_norm / (double)CLOCKS_PER_SEC / 5000.0;
+            print_message("row 1: mean step %.3f us with subnormal q, %.3f us normal (ratio "
+                          "%.1f)\n", us_sub, us_norm, us_norm > 0.0 ? us_sub / us_norm : 0.0);
+            /* budget: a tenth of the servo period on average; the relative slowdown of the
+             * x86 subnormal slow path (~10x here) is reported, not asserted */
+            assert_true(us_sub < 0.1 * 1e6 * (double)T_DT);
+        }
+    }
+}
+
+/* --- row 2: host qd and the reference ------------------------------------------ */
+
+/* Claim (row 2): the host's joint velocity (qd_valid = 1) is checked like q: NaN
+ * (quiet/signalling/negative), +-Inf -> qd_nonfinite; +-1e308 and |qd| just above v_max ->
+ * qd_range; one sample -> R-REJECT with the torque held bit for bit; two -> FAULTED, RAMP
+ * to 0, record, reset. */
+static void test_row02_host_qd(void **unused) {
+    const ph15_config *cfg = cfg_of(&g_warm_hqd);
+    int j, b;
+    (void)unused;
+    for (j = 0; j < 3; ++j) {
+        const bad_value bad[8] = {
+            {t_qnan(), PH15_CAUSE_QD_NONFINITE, "qNaN"},
+            {t_snan(), PH15_CAUSE_QD_NONFINITE, "sNaN"},
+            {t_neg_nan(), PH15_CAUSE_QD_NONFINITE, "-NaN"},
+            {t_inf(), PH15_CAUSE_QD_NONFINITE, "+Inf"},
+            {-t_inf(), PH15_CAUSE_QD_NONFINITE, "-Inf"},
+            {T_BIG, PH15_CAUSE_QD_RANGE, "+1e308"},
+            {cfg->v_max[j] * PH15_R(1.001), PH15_CAUSE_QD_RANGE, "v_max+"},
+            {-cfg->v_max[j] * PH15_R(1.001), PH15_CAUSE_QD_RANGE, "-v_max-"},
+        };
+        for (b = 0; b < 8; ++b) {
+            expect_single_reject(&g_warm_hqd, TGT_QD, j, bad[b].v, bad[b].cause);
+            assert_int_equal(persistent(&g_warm_hqd, TGT_QD, j, bad[b].v, bad[b].cause, 5), 2);
+        }
+    }
+}
+
+/* Claim (row 2): the desired motion of PH15_REF_INPUT (x_d, xd_d, xdd_d, each element) is
+ * checked: NaN/Inf -> ref_nonfinite; +-1e308 or just beyond ref_pos/vel/acc_limit ->
+ * ref_range; single -> R-REJECT (held bit for bit), two -> FAULTED with the configured
+ * reaction (RAMP here; HOLD in test_hold_reaction). Setpoint/gain faults on the
+ * configuration side are rejected by ph15_init (test_config.c). */
+static void test_row02_reference(void **unused) {
+    const ph15_config *cfg = cfg_of(&g_warm);
+    int t, j, b;
+    (void)unused;
+    for (t = TGT_XD; t <= TGT_XDDD; ++t) {
+        const ph15_real lim = t == TGT_XD ? cfg->ref_pos_limit
+                              : t == TGT_XDD ? cfg->ref_vel_limit : cfg->ref_acc_limit;
+        for (j = 0; j < 3; ++j) {
+            const bad_value bad[7] = {
+                {t_qnan(), PH15_CAUSE_REF_NONFINITE, "qNaN"},
+                {t_snan(), PH15_CAUSE_REF_NONFINITE, "sNaN"},
+                {t_inf(), PH15_CAUSE_REF_NONFINITE, "+Inf"},
+                {-t_inf(), PH15_CAUSE_REF_NONFINITE, "-Inf"},
+                {-T_BIG, PH15_CAUSE_REF_RANGE, "-1e308"},
+                {lim * PH15_R(1.001), PH15_CAUSE_REF_RANGE, "limit+"},
+                {-lim * PH15_R(1.001), PH15_CAUSE_REF_RANGE, "-limit-"},
+            };
+            for (b = 0; b < 7; ++b) {
+                expect_single_reject(&g_warm, t, j, bad[b].v, bad[b].cause);
+                assert_int_equal(persistent(&g_warm, t, j, bad[b].v, bad[b].cause, 5), 2);
+            }
+        }
+    }
+}
+
+/* --- row 3: encoder jumps ------------------------------------------------------- */
+
+static ph15_real jump_bound(const ph15_config *cfg, int j) {
+    return cfg->v_max[j] * T_DT + cfg->jump_margin[j];
+}
+
+/* Claim (row 3, single glitch): a one-sample encoder jump beyond v_max dt + margin (1.5x
+ * the bound either sign, a flipped bit 12 = 4096 counts) in any joint is rejected
+ * (encoder_jump) with the torque held, and the glitch's value is not propagated: the
+ * following 200 outputs are bit-identical whatever the glitch was (even a NaN), i.e. the
+ * sample is treated as missing. Against a glitch-free twin run the filtered velocity
+ * deviates by less than one encoder count's filtered effect (alpha res / dt) and the
+ * observer estimate by less than one rate-limit step, whereas differentiating the glitch
+ * would have put alpha jump / dt (>= 3.7 rad/s) into qd. A 16-bit counter wrap
+ * (65536 counts) is implausible (q_range). */
+static void test_row03_encoder_glitch(void **unused) {
+    static ph15_output outs[4][200];
+    const ph15_config *cfg = cfg_of(&g_warm);
+    const double alpha = (double)T_DT / ((double)g_warm.c.params.qd_filter_tau + (double)T_DT);
+    double worst_qd = 0.0, worst_ndob = 0.0;
+    int j, b, k, i;
+    (void)unused;
+    for (j = 0; j < 3; ++j) {
+        const ph15_real amps[4] = {PH15_R(1.5) * jump_bound(cfg, j),
+                                   -PH15_R(1.5) * jump_bound(cfg, j),
+                                   PH15_R(4096.0) * k_enc_res[j], t_qnan()};
+        const double one_count = alpha * (double)k_enc_res[j] / (double)T_DT;
+        for (b = 0; b < 4; ++b) {
+            double dqd = 0.0, dndob = 0.0;
+            S = g_warm;
+            R = g_warm;
+            sim_prepare(&S);
+            S.in.q[j] = b < 3 ? S.in.q[j] + amps[b] : amps[b];
+            assert_int_equal(sim_commit(&S), PH15_REJECTED);
+            assert_int_equal(S.out.reject_cause,
+                             b < 3 ? PH15_CAUSE_ENCODER_JUMP : PH15_CAUSE_Q_NONFINITE);
+            assert_true(t_bits_equal3(S.out.tau, R.out.tau));
+            assert_int_equal(sim_tick(&R), PH15_OK);
+            for (k = 0; k < 200; ++k) {
+                assert_int_equal(sim_tick(&S), PH15_OK);
+                assert_int_equal(sim_tick(&R), PH15_OK);
+                outs[b][k] = S.out;
+                for (i = 0; i < 3; ++i) {
+                    const double e = fabs((double)(S.out.qd[i] - R.out.qd[i]));
+                    const double en = fabs((double)(S.out.tau_ndob[i] - R.out.tau_ndob[i]));
+                    dqd = e > dqd ? e : dqd;
+                    dndob = en > dndob ? en : dndob;
+                }
+            }
+            assert_true(dqd < one_count);
+            assert_true(dndob < (double)(cfg->dtau_max[j] * T_DT));
+            worst_qd = dqd > worst_qd ? dqd : worst_qd;
+            worst_ndob = dndob > worst_ndob ? dndob : worst_ndob;
+        }
+        for (b = 1; b < 4; ++b) {
+            assert_memory_equal(outs[0], outs[b], sizeof(outs[0]));
+        }
+        /* a 16-bit counter wrap lands outside the plausible range */
+        expect_single_reject(&g_warm, TGT_Q, j, t_pose()[j] + PH15_R(65536.0) * k_enc_res[j],
+                             PH15_CAUSE_Q_RANGE);
+    }
+    print_message("row 3: after a glitch, outputs identical for every glitch value; vs no "
+                  "glitch: |d qd| <= %.2e rad/s (one count: >= 2.8e-2), |d tau_NDOB| <= %.2e N m\n",
+                  worst_qd, worst_ndob);
+}
+
+/* Claim (row 3, persistent): a jump that stays (a permanent encoder offset: 3x the
+ * one-cycle bound, or bit 12 flipped) is rejected once and latches encoder_jump on the
+ * second sample; RAMP to 0; record; reset. The bound grows with the time since the last
+ * used sample (v_max (dt + pending) + margin: the rejected sample's time is credited), so
+ * an offset between 1x and 2x the one-cycle bound is rejected once and then accepted as
+ * motion over 2 dt - asserted here so a change of that rule is noticed. */
+static void test_row03_encoder_jump_persistent(void **unused) {
+    const ph15_config *cfg = cfg_of(&g_warm);
+    ph15_real qd0[3];
+    int j, n, k, b;
+    (void)unused;
+    for (j = 0; j < 3; ++j) {
+        const ph15_real offs[2] = {PH15_R(3.0) * jump_bound(cfg, j),
+                                   -PH15_R(4096.0) * k_enc_res[j]};
+        for (b = 0; b < 2; ++b) {
+            ph15_real held[3];
+            S = g_warm;
+            ph15_copy3(S.out.tau, held);
+            for (n = 1; n <= 2; ++n) {
+                ph15_status st;
+                sim_prepare(&S);
+                S.in.q[j] += offs[b];
+                st = sim_commit(&S);
+                if (n == 1) {
+                    assert_int_equal(st, PH15_REJECTED);
+                    assert_int_equal(S.out.reject_cause, PH15_CAUSE_ENCODER_JUMP);
+                    assert_true(t_bits_equal3(S.out.tau, held));
+                } else {
+                    assert_int_equal(st, PH15_FAULTED);
+                    assert_int_equal(S.out.fault, PH15_CAUSE_ENCODER_JUMP);
+                }
+            }
+            check_record_at_fault(&S, S.n_log - 1u);
+            for (k = 0; k < 60; ++k) {
+                sim_prepare(&S);
+                S.in.q[j] += offs[b];
+                assert_int_equal(sim_commit(&S), PH15_FAULTED);
+                assert_true(t_rate_ok(cfg, S.prev.tau, S.out.tau, (double)T_DT));
+            }
+            for (k = 0; k < 3; ++k) {
+                assert_true(S.out.tau[k] == PH15_R(0.0));
+            }
+            check_reset_recovers(&S);
+        }
+        /* 1.5x: rejected once, then accepted over the doubled interval */
+        S = g_warm;
+        ph15_copy3(S.out.qd, qd0);
+        sim_prepare(&S);
+        S.in.q[j] += PH15_R(1.5) * jump_bound(cfg, j);
+        assert_int_equal(sim_commit(&S), PH15_REJECTED);
+        sim_prepare(&S);
+        S.in.q[j] += PH15_R(1.5) * jump_bound(cfg, j);
+        assert_int_equal(sim_commit(&S), PH15_OK);
+        print_message("row 3: joint %d: a persistent 1.5x-bound offset is accepted on the 2nd "
+                      "sample; the filtered qd then jumps by %.2f rad/s\n", j,
+                      fabs((double)(S.out.qd[j] - qd0[j])));
+    }
+}
+
+/* --- rows 4 and 5: stale and reordered samples ---------------------------------- */
+
+/* Claim (row 4): a sample whose id does not advance (the same sample delivered again)
+ * for k = 1, 2, 3, 20 cycles: the first max_stale_cycles (2) are rejected (stale) with
+ * the last torque held bit for bit and counted in out.rejected; the third latches
+ * FAULTED (stale) and the RAMP reaction runs for the rest; k <= 2 recovers with the next
+ * fresh sample. */
+static void test_row04_stale(void **unused) {
+    static const int ks[4] = {1, 2, 3, 20};
+    const ph15_config *cfg = cfg_of(&g_warm);
+    int t, n;
+    (void)unused;
+    for (t = 0; t < 4; ++t) {
+        const int k = ks[t];
+        ph15_real held[3], q_last[3];
+        uint32_t rejected0, id_last;
+        S = g_warm;
+        ph15_copy3(S.out.tau, held);
+        ph15_copy3(S.in.q, q_last);
+        rejected0 = S.out.rejected;
+        id_last = S.id;
+        for (n = 1; n <= k; ++n) {
+            ph15_status st;
+            sim_prepare(&S);
+            S.in.sample_id = id_last; /* not advancing */
+            ph15_copy3(q_last, S.in.q);
+            st = sim_commit(&S);
+            if (n <= cfg->max_stale_cycles) {
+                assert_int_equal(st, PH15_REJECTED);
+                assert_int_equal(S.out.reject_cause, PH15_CAUSE_STALE);
+                assert_true(t_bits_equal3(S.out.tau, held));
+                assert_int_equal(S.out.rejected, rejected0 + (uint32_t)n);
+            } else {
+                assert_int_equal(st, PH15_FAULTED);
+                assert_int_equal(S.out.fault, PH15_CAUSE_STALE);
+                assert_true(t_rate_ok(cfg, S.prev.tau, S.out.tau, (double)cfg->dt_nominal));
+                assert_true(t_output_finite(&S.out));
+                if (n == cfg->max_stale_cycles + 1) {
+                    check_record_at_fault(&S, S.n_log - 1u);
+                }
+            }
+        }
+        if (k <= cfg->max_stale_cycles) {
+            assert_int_equal(sim_tick(&S), PH15_OK); /* id_last + 1 */
+            assert_int_equal(S.out.rejected, rejected0 + (uint32_t)k);
+            assert_int_equal(S.c.state.stale_run, 0);
+        } else {
+            check_reaction(&S, TGT_NONE, 0, 0, 40); /* fresh samples do not clear it */
+            check_reset_recovers(&S);
+        }
+    }
+    print_message("row 4: stale tolerated %d cycles, fault latched by stale sample #%d\n",
+                  (int)cfg->max_stale_cycles, (int)cfg->max_stale_cycles + 1);
+}
+
+static ph15_status send_id(sim *s, uint32_t id) {
+    sim_prepare(s);
+    s->in.sample_id = id;
+    return sim_commit(s);
+}
+
+/* Claim (row 5): ids 1, 4, 2, 3 (libfranka's reorder pattern): 4 is used (the gap of 2
+ * counted, SAMPLE_GAP flagged), 2 and 3 are rejected (reordered) with the torque of 4 held
+ * bit for bit and the state still at sample 4; a duplicate of the newest is stale; stale
+ * and reordered share one counter, so a third consecutive one latches; ids wrap at 2^32
+ * without a false rejection, and an id from before the wrap is reordered. */
+static void test_row05_reordered(void **unused) {
+    uint32_t L, skipped0;
+    ph15_real tau4[3], q4[3];
+    const ph15_real q0[3] = {0, 0, 0};
+    int k;
+    (void)unused;
+    S = g_warm;
+    L = S.id;
+    skipped0 = S.out.skipped_ids;
+    assert_int_equal(send_id(&S, L + 1u), PH15_OK);
+    assert_int_equal(send_id(&S, L + 4u), PH15_OK);
+    assert_true((S.out.flags & PH15_FLAG_SAMPLE_GAP) != 0u);
+    assert_int_equal(S.out.skipped_ids, skipped0 + 2u);
+    ph15_copy3(S.out.tau, tau4);
+    ph15_copy3(S.in.q, q4);
+    assert_int_equal(send_id(&S, L + 2u), PH15_REJECTED);
+    assert_int_equal(S.out.reject_cause, PH15_CAUSE_REORDERED);
+    assert_true(t_bits_equal3(S.out.tau, tau4));
+    assert_int_equal(send_id(&S, L + 3u), PH15_REJECTED);
+    assert_int_equal(S.out.reject_cause, PH15_CAUSE_REORDERED);
+    assert_true(t_bits_equal3(S.out.tau, tau4));
+    assert_int_equal(S.c.state.last_id, L + 4u);
+    assert_true(t_bits_equal3(S.c.state.q_prev, q4));
+    assert_int_equal(send_id(&S, L + 5u), PH15_OK);
+    assert_int_equal(S.c.state.stale_run, 0);
+    assert_int_equal(send_id(&S, L + 5u), PH15_REJECTED); /* duplicate */
+    assert_int_equal(S.out.reject_cause, PH15_CAUSE_STALE);
+    assert_int_equal(send_id(&S, L + 3u), PH15_REJECTED);
+    assert_int_equal(send_id(&S, L + 4u), PH15_FAULTED); /* third consecutive */
+    assert_int_equal(S.out.fault, PH15_CAUSE_REORDERED); /* the latching sample's cause */
+    check_record_at_fault(&S, S.n_log - 1u);
+
+    /* wrap-around of the 32-bit id */
+    {
+        ph15_config cfg;
+        ph15_real pi[PH15_NPI];
+        loaded_config(&cfg, pi);
+        assert_int_equal(sim_init(&R, &cfg, q0, pi), PH15_OK);
+        R.id = UINT32_MAX - 3u;
+        assert_int_equal(ph15_reset(&R.c, q0, R.id), PH15_OK);
+        for (k = 0; k < 8; ++k) {
+            assert_int_equal(sim_tick(&R), PH15_OK); /* ..., UINT32_MAX, 0, 1, ... */
+        }
+        assert_int_equal(R.c.state.last_id, 4u);
+        assert_int_equal(send_id(&R, UINT32_MAX), PH15_REJECTED);
+        assert_int_equal(R.out.reject_cause, PH15_CAUSE_REORDERED);
+        R.id = 4u;
+        assert_int_equal(sim_tick(&R), PH15_OK);
+    }
+}
+
+/* --- row 6: frozen encoder ------------------------------------------------------ */
+
+static void set_diag3(ph15_real A[9], ph15_real d) {
+    int i;
+    for (i = 0; i < 9; ++i) {
+        A[i] = PH15_R(0.0);
+    }
+    A[0] = A[4] = A[8] = d;
+}
+
+/* max_i |tau_prev_i - g_i(q) + comp_prev_i|: the torque the runtime compares with
+ * frozen_tau (the law's own push, beyond gravity and the disturbance compensation) */
+static double net_torque(const sim *s, const ph15_real q[3]) {
+    ph15_model_terms m;
+    const ph15_real zero[3] = {0, 0, 0};
+    double net = 0.0;
+    int i;
+    t_model(s->c.params.pi_model, q, zero, &m);
+    for (i = 0; i < 3; ++i) {
+        const double d = fabs((double)(s->c.state.tau_prev[i] - m.g[i] + s->c.state.comp_prev[i]));
+        net = d > net ? d : net;
+    }
+    return net;
+}
+
+/* Claim (row 6): the encoder freezes (cable unplugged: q bit-identical) at the moment a
+ * 5 cm set-point step with K = 200 N/m makes the controller push (|tau - g| rises above
+ * frozen_tau while the plant really moves): encoder_frozen latches once the condition has
+ * held for more than frozen_time, i.e. within frozen_time/dt + 1 cycles of its onset, and
+ * not before frozen_time; the RAMP reaction and the record follow. */
+static void test_row06_frozen_encoder(void **unused) {
+    ph15_config cfg;
+    ph15_real pi[PH15_NPI], q_frozen[3];
+    int k, onset = -1, latched = -1, i;
+    double moved = 0.0;
+    (void)unused;
+    loaded_config(&cfg, pi);
+    set_diag3(cfg.K, PH15_R(200.0));
+    assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
+    assert_int_equal(sim_run(&S, 1000), 0);
+    ph15_copy3(S.in.q, q_frozen);
+    S.x0[1] += PH15_R(0.05);
+    for (k = 0; k < 1000; ++k) {
+        int cond;
+        ph15_status st;
+        sim_prepare(&S);
+        ph15_copy3(q_frozen, S.in.q);
+        cond = t_bits_equal3(S.in.q, S.c.state.q_prev) &&
+               net_torque(&S, S.in.q) > (double)cfg.frozen_tau;
+        if (cond && onset < 0) {
+            onset = k;
+        }
+        st = sim_commit(&S);
+        if (st == PH15_FAULTED) {
+            latched = k;
+            break;
+        }
+        assert_int_equal(st, PH15_OK);
+    }
+    assert_true(onset >= 0 && latched >= 0);
+    assert_int_equal(S.out.fault, PH15_CAUSE_ENCODER_FROZEN);
+    {
+        const int held = latched - onset + 1; /* cycles with the condition, incl. the last */
+        const int n_time = (int)floor((double)cfg.frozen_time / (double)T_DT + 0.5);
+        assert_true(held >= n_time);     /* not before frozen_time */
+        assert_true(held <= n_time + 2); /* frozen_time + 1 cycle (+1 for rounding of the sum) */
+        print_message("row 6: encoder_frozen latched %d cycles after the condition began "
+                      "(frozen_time = %d cycles), %d cycles after the freeze\n",
+                      held, n_time, latched + 1);
+    }
+    for (i = 0; i < 3; ++i) {
+        const double d = fabs((double)(S.pl.q[i] - q_frozen[i]));
+        moved = d > moved ? d : moved;
+    }
+    assert_true(moved > 10.0 * (double)k_enc_res[0]); /* the arm really moved */
+    check_record_at_fault(&S, S.n_log - 1u);
+    check_reaction(&S, TGT_NONE, 0, 0, 80);
+    S.pl.qd[0] = S.pl.qd[1] = S.pl.qd[2] = PH15_R(0.0); /* operator stops the arm */
+    check_reset_recovers(&S);
+}
+
+/* Claim (row 6, no false positive): an arm resting perfectly still (plant held, encoder
+ * counts bit-identical for 2 s = 20 frozen_time) holding a 200 g payload that the model
+ * knows, or a 300 g payload it does not know (carried by the observer): the torque the
+ * detector measures, |tau - g + tau_comp|, stays below frozen_tau, so no fault. */
+static void test_row06_no_false_positive_at_rest(void **unused) {
+    int known, k;
+    (void)unused;
+    for (known = 1; known >= 0; --known) {
+        ph15_config cfg;
+        ph15_real pi[PH15_NPI], q_rest[3];
+        double max_net = 0.0;
+        loaded_config(&cfg, pi);
+        if (!known) {
+            ph15_real p[PH15_NP];
+            memcpy(p, cfg.p_model, sizeof(p));
+            p[PH15_P_PAYLOAD_MASS] = PH15_R(0.3);
+            cfg.p_model[PH15_P_PAYLOAD_MASS] = PH15_R(0.0);
+            t_lump(p, pi);
+        }
+        assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
+        memcpy(S.enc_res, k_enc_res, sizeof(k_enc_res));
+        assert_int_equal(sim_run(&S, 3000), 0);
+        ph15_copy3(S.in.q, q_rest);
+        S.pl.blocked = 1;
+        for (k = 0; k < 2000; ++k) {
+            double net;
+            sim_prepare(&S);
+            ph15_copy3(q_rest, S.in.q);
+            net = net_torque(&S, S.in.q);
+            max_net = net > max_net ? net : max_net;
+            assert_int_equal(sim_commit(&S), PH15_OK);
+        }
+        assert_true(S.c.state.frozen_t == PH15_R(0.0));
+        assert_true(max_net < (double)cfg.frozen_tau);
+        print_message("row 6: at rest with a %s payload, detector torque <= %.4f N m < "
+                      "frozen_tau = %.2f: no fault\n", known ? "known 200 g" : "unmodelled 300 g",
+                      max_net, (double)cfg.frozen_tau);
+    }
+}
+
+/* --- row 7: timing -------------------------------------------------------------- */
+
+static int dt_bad_values(const ph15_config *cfg, ph15_real out[12]) {
+    int n = 0;
+    out[n++] = PH15_R(0.0);
+    out[n++] = -PH15_R(0.0);
+    out[n++] = PH15_R(-1e-3);
+    out[n++] = PH15_R(2e-3);
+    out[n++] = PH15_R(10e-3);
+    out[n++] = t_qnan();
+    out[n++] = t_snan();
+    out[n++] = t_inf();
+    out[n++] = -t_inf();
+#ifdef PH15_USE_FLOAT
+    out[n++] = nextafterf(cfg->dt_max, 1.0f);
+    out[n++] = nextafterf(cfg->dt_min, 0.0f);
+#else
+    out[n++] = nextafter(cfg->dt_max, 1.0);
+    out[n++] = nextafter(cfg->dt_min, 0.0);
+#endif
+    return n;
+}
+
+/* Claim (row 7): dt = 0, -0, negative, 2 ms, 10 ms, NaN, +-Inf and the first values
+ * outside [dt_min, dt_max] are rejected (cause dt) with the torque held and counted in
+ * out.dt_rejected; max_dt_cycles (3) consecutive ones are tolerated (a good sample resets
+ * the run), the 4th latches the dt fault; RAMP; record; reset. */
+static void test_row07_dt_rejected(void **unused) {
+    const ph15_config *cfg = cfg_of(&g_warm);
+    ph15_real bad[12];
+    const int n = dt_bad_values(cfg, bad);
+    int b, k;
+    (void)unused;
+    for (b = 0; b < n; ++b) {
+        const uint32_t dt_rej0 = g_warm.out.dt_rejected;
+        expect_single_reject(&g_warm, TGT_DT, 0, bad[b], PH15_CAUSE_DT);
+        assert_int_equal(S.out.dt_rejected, dt_rej0 + 1u);
+        /* max_dt_cycles tolerated, a good sample resets the run */
+        S = g_warm;
+        for (k = 0; k < cfg->max_dt_cycles; ++k) {
+            assert_int_equal(tick_injected(&S, TGT_DT, 0, bad[b]), PH15_REJECTED);
+        }
+        assert_int_equal(S.out.dt_rejected, dt_rej0 + (uint32_t)cfg->max_dt_cycles);
+        assert_int_equal(sim_tick(&S), PH15_OK);
+        for (k = 0; k < cfg->max_dt_cycles; ++k) {
+            assert_int_equal(tick_injected(&S, TGT_DT, 0, bad[b]), PH15_REJECTED);
+        }
+        assert_int_equal(persistent(&g_warm, TGT_DT, 0, bad[b], PH15_CAUSE_DT, 8),
+                         cfg->max_dt_cycles + 1);
+    }
+    print_message("row 7: %d dt values rejected; fault latched by bad dt #%d\n", n,
+                  (int)cfg->max_dt_cycles + 1);
+}
+
+/* Claim (row 7): +-200 us jitter is accepted: 1000 cycles alternating 0.8/1.2 ms, 2000
+ * cycles uniformly random in [0.8, 1.2] ms (fixed-seed LCG) and the exact bounds dt_min,
+ * dt_max, with the plant integrated over the true intervals: all PH15_OK, nothing
+ * counted. After a 5, 30 or 100 ms stall of the loop thread (plant moving on under the
+ * last torque), the late sample is rejected (dt) and the next one is used at once: no
+ * stale command is applied beyond one cycle (the watchdog during the stall itself is the
+ * host's; not in this library). */
+static void test_row07_dt_jitter_and_stall(void **unused) {
+    const ph15_config *cfg = cfg_of(&g_warm);
+    static const ph15_real stalls[3] = {PH15_R(5e-3), PH15_R(30e-3), PH15_R(100e-3)};
+    uint32_t lcg = 20240601u;
+    uint32_t rej0;
+    int k;
+    (void)unused;
+    S = g_warm;
+    rej0 = S.out.rejected;
+    for (k = 0; k < 3002; ++k) {
+        if (k < 1000) {
+            S.dt = (k & 1) ? PH15_R(1.2e-3) : PH15_R(0.8e-3);
+        } else if (k < 3000) {
+            lcg = lcg * 1664525u + 1013904223u;
+            S.dt = PH15_R(0.8e-3) + PH15_R(0.4e-3) * (ph15_real)((double)(lcg >> 8) / 16777216.0);
+        } else {
+            S.dt = k == 3000 ? cfg->dt_min : cfg->dt_max;
+        }
+        assert_int_equal(sim_tick(&S), PH15_OK);
+    }
+    assert_int_equal(S.out.rejected, rej0);
+    assert_int_equal(S.out.dt_rejected, g_warm.out.dt_rejected);
+    /* stalls: at rest (loaded arm holding a fixed point) and moving (the 1 Hz circle) */
+    for (k = 0; k < 6; ++k) {
+        const ph15_real stall = stalls[k % 3];
+        const int moving = k >= 3;
+        ph15_real held[3];
+        uint32_t cycles0;
+        int n, fresh = 0;
+        S = g_warm;
+        if (!moving) {
+            S.ref_R = PH15_R(0.0);
+            S.x0[0] = S.out.x[0];
+            S.x0[1] = S.out.x[1];
+            S.x0[2] = S.out.x[2];
+            assert_int_equal(sim_run(&S, 2000), 0);
+        }
+        ph15_copy3(S.out.tau, held);
+        cycles0 = S.out.cycles;
+        plant_advance(&S.pl, S.out.tau, stall - T_DT); /* the last torque acts meanwhile */
+        S.t += stall - T_DT;
+        sim_prepare(&S);
+        S.in.dt = stall;
+        assert_int_equal(sim_commit(&S), PH15_REJECTED);
+        assert_int_equal(S.out.reject_cause, PH15_CAUSE_DT);
+        assert_true(t_bits_equal3(S.out.tau, held));
+        /* within max_invalid_cycles + 1 further samples: a fresh torque, or a latched fault */
+        for (n = 1; n <= cfg->max_invalid_cycles + 1; ++n) {
+            const ph15_status st = sim_tick(&S);
+            assert_true(t_rate_ok(cfg, S.prev.tau, S.out.tau, 2.0 * (double)T_DT));
+            if (st == PH15_OK) {
+                assert_int_equal(S.out.cycles, cycles0 + 1u);
+                fresh = 1;
+                break;
+            }
+            if (st == PH15_FAULTED) {
+                break;
+            }
+            assert_int_equal(st, PH15_REJECTED);
+        }
+        assert_true(fresh || S.out.fault != PH15_CAUSE_NONE);
+        if (!moving) {
+            assert_true(fresh); /* at rest the arm has not moved: resume at once */
+        }
+        print_message("row 7: %3.0f ms stall %s: %s after %d sample(s)%s%s\n",
+                      1e3 * (double)stall, moving ? "moving" : "at rest",
+                      fresh ? "fresh torque" : "fault", n, fresh ? "" : ": ",
+                      fresh ? "" : ph15_cause_name(S.out.fault));
+    }
+}
+
+/* --- row 8: singular Jacobian --------------------------------------------------- */
+
+/* det J = +-l1 l2 r cos(q2 - q3), r = l1 cos q2 + l2 sin q3 (verify/test_singularities.py).
+ * branch 0: r = 0 (tip on the turret axis), at q2 = -1.2 (beyond the joint limit but
+ *           plausible; the walls act), q3 = asin(-l1 cos q2 / l2), |cos(q2 - q3)| = 0.75;
+ * branch 1: cos(q2 - q3) = 0 (arm stretched), q3 = q2 + pi/2 (beyond the coupling limit). */
+static void singular_pose(const ph15_config *cfg, int branch, ph15_real q[3]) {
+    const double l1 = (double)cfg->p_model[PH15_P_L1], l2 = (double)cfg->p_model[PH15_P_L2];
+    q[0] = PH15_R(0.3);
+    if (branch == 0) {
+        q[1] = PH15_R(-1.2);
+        q[2] = (ph15_real)asin(-l1 * cos((double)q[1]) / l2);
+    } else {
+        q[1] = PH15_R(0.2);
+        q[2] = (ph15_real)((double)q[1] + 1.5707963267948966);
+    }
+}
+
+static void singular_refs(const sim *s, const ph15_real q[3], ph15_input *in) {
+    ph15_model_terms m;
+    const ph15_real zero[3] = {0, 0, 0};
+    int i;
+    t_model(s->c.params.pi_model, q, zero, &m);
+    for (i = 0; i < 3; ++i) {
+        const ph15_real sg = (i == 1) ? PH15_R(-1.0) : PH15_R(1.0);
+        in->x_d[i] = m.x[i] + sg * PH15_R(0.01);
+        in->xd_d[i] = sg * PH15_R(0.1);
+        in->xdd_d[i] = sg * PH15_R(1.0);
+    }
+}
+
+/* Claim (row 8, at the singular set): stepping at det J = 0 on each branch (q dithered by
+ * 1e-4 rad, INPUT references with nonzero xd_d, xdd_d so V2 uses J^-1 twice) gives no NaN
+ * or Inf anywhere in the output, torque within tau_max and rate-limited, DLS and
+ * FHAT_INVALID set, and f_hat bounded by |tau_NDOB| / (2 lambda) (the damped inverse's
+ * largest singular value). */
+static void test_row08_singular_static(void **unused) {
+    ph15_config cfg;
+    int branch, k;
+    (void)unused;
+    ph15_config_default(&cfg);
+    for (branch = 0; branch < 2; ++branch) {
+        ph15_real qs[3];
+        double max_det = 0.0;
+        singular_pose(&cfg, branch, qs);
+        assert_int_equal(sim_init(&S, &cfg, qs, NULL), PH15_OK);
+        S.pl.blocked = 1;
+        S.host_qd = 1;
+        for (k = 0; k < 400; ++k) {
+            const double ph = 0.3 * (double)(k + 1);
+            double lam2, nf = 0.0, nt = 0.0;
+            int i;
+            sim_prepare(&S);
+            ph15_copy3(qs, S.in.q);
+            S.in.q[2] = qs[2] + (ph15_real)(1e-4 * sin(ph));
+            S.in.qd[0] = S.in.qd[1] = PH15_R(0.0);
+            S.in.qd[2] = (ph15_real)(1e-4 * 0.3 / (double)T_DT * cos(ph));
+            singular_refs(&S, qs, &S.in);
+            assert_int_equal(sim_commit(&S), PH15_OK);
+            assert_true(t_output_finite(&S.out));
+            assert_true(t_within_limits(&cfg, S.out.tau));
+            assert_true(t_rate_ok(&cfg, S.prev.tau, S.out.tau, (double)T_DT));
+            assert_true((S.out.flags & PH15_FLAG_DLS) != 0u);
+            assert_true((S.out.flags & PH15_FLAG_FHAT_INVALID) != 0u);
+            max_det = fabs((double)S.out.det_J) > max_det ? fabs((double)S.out.det_J) : max_det;
+            lam2 = (double)cfg.dls_lambda_max * (double)cfg.dls_lambda_max *
+                   (1.0 - pow((double)S.out.det_J / (double)cfg.dls_det_threshold, 2.0));
+            for (i = 0; i < 3; ++i) {
+                nf += (double)S.out.f_hat[i] * (double)S.out.f_hat[i];
+                nt += (double)S.out.tau_ndob[i] * (double)S.out.tau_ndob[i];
+            }
+            assert_true(sqrt(nf) <= sqrt(nt) / (2.0 * sqrt(lam2)) * (1.0 + 1e-4) + 1e-12);
+        }
+        print_message("row 8 branch %d: |det J| <= %.2e m^3 over the dither, all finite\n",
+                      branch, max_det);
+    }
+}
+
+/* Sweep q3 over [q3* - 0.1, q3* + 0.1] rad in steps of h with the host velocity fixed at
+ * (0, 0, 2) rad/s (tau_imp is then a function of q alone); checks every cycle and returns
+ * the largest per-cycle change of tau_imp (sup norm). */
+static double singular_sweep(const ph15_config *cfg, int branch, ph15_real h, int *n_damped,
+                             double *det_lo, double *det_hi) {
+    ph15_real qs[3], q[3];
+    const int n = (int)floor(0.2 / (double)h + 0.5);
+    double max_d = 0.0;
+    int k, i;
+    singular_pose(cfg, branch, qs);
+    ph15_copy3(qs, q);
+    q[2] = qs[2] - PH15_R(0.1);
+    assert_int_equal(sim_init(&S, cfg, q, NULL), PH15_OK);
+    S.pl.blocked = 1;
+    S.host_qd = 1;
+    *n_damped = 0;
+    *det_lo = 1.0;
+    *det_hi = -1.0;
+    for (k = 1; k <= n; ++k) {
+        int damped;
+        sim_prepare(&S);
+        ph15_copy3(qs, S.in.q);
+        S.in.q[2] = qs[2] - PH15_R(0.1) + h * (ph15_real)k;
+        S.in.qd[0] = S.in.qd[1] = PH15_R(0.0);
+        S.in.qd[2] = PH15_R(2.0);
+        singular_refs(&S, qs, &S.in);
+        assert_int_equal(sim_commit(&S), PH15_OK);
+        assert_true(t_output_finite(&S.out));
+        assert_true(t_within_limits(cfg, S.out.tau));
+        assert_true(t_rate_ok(cfg, S.prev.tau, S.out.tau, (double)T_DT));
+        damped = fabs((double)S.out.det_J) < (double)cfg->dls_det_threshold;
+        assert_int_equal((S.out.flags & PH15_FLAG_DLS) != 0u, damped);
+        assert_int_equal((S.out.flags & PH15_FLAG_FHAT_INVALID) != 0u, damped);
+        *n_damped += damped;
+        *det_lo = (double)S.out.det_J < *det_lo ? (double)S.out.det_J : *det_lo;
+        *det_hi = (double)S.out.det_J > *det_hi ? (double)S.out.det_J : *det_hi;
+        if (k > 1) {
+            for (i = 0; i < 3; ++i) {
+                const double d = fabs((double)(S.out.tau_imp[i] - S.prev.tau_imp[i]));
+                max_d = d > max_d ? d : max_d;
+            }
+        }
+    }
+    return max_d;
+}
+
+/* Claim (row 8, crossing at speed): sweeping q3 through each branch of det J = 0 at
+ * 2 rad/s (2 mrad per cycle, 0.2 rad, both signs of det J seen): every output finite and
+ * limited, per-cycle torque change <= dtau_max dt, DLS/FHAT_INVALID set exactly while
+ * |det J| < threshold. The unlimited demand tau_imp is continuous across the crossing and
+ * across the DLS threshold: on a fine scan (20 and 10 urad steps) halving the step halves
+ * its largest per-cycle change (ratio <= 0.75; a jump would keep it at 1). Its Lipschitz
+ * constant (printed) is large at the DLS threshold of the cos branch: at 2 rad/s the
+ * demand moves ~1.5 N m within one cycle there, and only the rate limit keeps the torque
+ * continuous (see the report: lambda_max vs sigma_min at the threshold). */
+static void test_row08_singular_sweep(void **unused) {
+    ph15_config cfg;
+    int branch;
+    (void)unused;
+    ph15_config_default(&cfg);
+    for (branch = 0; branch < 2; ++branch) {
+        int nd, nd1, nd2;
+        double lo, hi, lo1, hi1, lo2, hi2;
+        const double d0 = singular_sweep(&cfg, branch, PH15_R(2e-3), &nd, &lo, &hi);
+        const double d1 = singular_sweep(&cfg, branch, PH15_R(2e-5), &nd1, &lo1, &hi1);
+        const double d2 = singular_sweep(&cfg, branch, PH15_R(1e-5), &nd2, &lo2, &hi2);
+        assert_true(lo < 0.0 && hi > 0.0);
+        assert_true(nd > 0 && nd1 > 0 && nd2 > 0);
+        assert_true(d2 <= 0.75 * d1);
+        print_message("row 8 branch %d: %d of 100 cycles damped at 2 rad/s; largest demand change "
+                      "per 2 mrad cycle %.3f N m; Lipschitz estimate %.0f N m/rad (halving "
+                      "ratio %.2f)\n", branch, nd, d0, d2 / 1e-5, d2 / d1);
+    }
+}
+
+/* --- row 9: joint limits -------------------------------------------------------- */
+
+/* Walls isolated: V3 with K = D = 0 and the observer OFF make tau_imp = g and tau_comp = 0;
+ * limits far away (tau_max 100 N m, dtau_max 1e6 N m/s) and a 2 m workspace box leave
+ * tau - tau_imp = the joint walls alone. */
+static void wall_config(ph15_config *cfg, int wide_coupling) {
+    int i;
+    ph15_config_default(cfg);
+    cfg->law = PH15_LAW_V3;
+    set_diag3(cfg->K, PH15_R(0.0));
+    set_diag3(cfg->D, PH15_R(0.0));
+    cfg->ndob_mode = PH15_NDOB_OFF;
+    for (i = 0; i < 3; ++i) {
+        cfg->tau_max[i] = PH15_R(100.0);
+        cfg->dtau_max[i] = PH15_R(1e6);
+        cfg->ws_min[i] = PH15_R(-1.0);
+        cfg->ws_max[i] = PH15_R(1.0);
+    }
+    if (wide_coupling) {
+        cfg->coupling_min = PH15_R(-5.0);
+        cfg->coupling_max = PH15_R(5.0);
+    }
+}
+
+/* Drive joint j (side +1: toward q_max, -1: toward q_min; j = 3: the coupling q3 - q2,
+ * via q3 upward or q2 upward) 0.05 rad inside the limit to 0.25 rad beyond at 5 rad/s and
+ * back; check every cycle. Returns the largest |wall torque| seen. */
+static double wall_run(const ph15_config *cfg, int j, int side) {
+    const ph15_real v = PH15_R(5.0), base[3] = {PH15_R(0.2), PH15_R(0.3), PH15_R(0.5)};
+    const ph15_real fmax = cfg->joint_wall_tau_max;
+    int mover; /* index of the joint that moves */
+    ph15_real lim, start, q[3];
+    double max_w = 0.0;
+    int k, i;
+    if (j < 3) {
+        mover = j;
+        lim = side > 0 ? cfg->q_max[j] : cfg->q_min[j];
+        start = lim - (ph15_real)side * PH15_R(0.05);
+    } else {
+        /* coupling c = q3 - q2: upper limit by raising q3, lower limit by raising q2 */
+        mover = side > 0 ? 2 : 1;
+        lim = side > 0 ? cfg->coupling_max : cfg->coupling_min;
+        start = side > 0 ? base[1] + lim - PH15_R(0.05) : base[2] - lim - PH15_R(0.05);
+    }
+    ph15_copy3(base, q);
+    q[mover] = start;
+    assert_int_equal(sim_init(&S, cfg, q, NULL), PH15_OK);
+    S.pl.blocked = 1;
+    S.host_qd = 1;
+    for (k = 1; k <= 120; ++k) {
+        const int approach = k <= 60;
+        const ph15_real dir = j < 3 ? (ph15_real)side : PH15_R(1.0); /* mover's direction */
+        ph15_real pos, c, w[3];
+        int beyond;
+        sim_prepare(&S);
+        q[mover] = approach ? start + dir * v * T_DT * (ph15_real)k
+                            : start + dir * v * T_DT * (ph15_real)(120 - k);
+        ph15_copy3(q, S.in.q);
+        S.in.qd[0] = S.in.qd[1] = S.in.qd[2] = PH15_R(0.0);
+        S.in.qd[mover] = approach ? dir * v : -dir * v;
+        assert_int_equal(sim_commit(&S), PH15_OK);
+        for (i = 0; i < 3; ++i) {
+            w[i] = S.out.tau[i] - S.out.tau_imp[i];
+        }
+        c = q[2] - q[1];
+        pos = j < 3 ? q[j] : c;
+        beyond = side > 0 ? pos > lim : pos < lim;
+        {
+            const double tol =
+                16.0 * T_EPS * (t_max3abs(S.out.tau) + t_max3abs(S.out.tau_imp)) + 1e-30;
+            assert_int_equal((S.out.flags & PH15_FLAG_JOINT_WALL) != 0u, beyond);
+            if (j < 3) {
+                for (i = 0; i < 3; ++i) {
+                    if (i != j || !beyond) {
+                        assert_true(t_abs(w[i]) <= tol);
+                    }
+                }
+                if (beyond) {
+                    /* bounded, never pulls outward, strictly pushes back while approaching */
+                    assert_true(t_abs(w[j]) <= (double)fmax + tol);
+                    assert_true((double)side * (double)w[j] <= tol);
+                    if (approach) {
+                        assert_true((double)side * (double)w[j] < 0.0);
+                    }
+                    max_w = t_abs(w[j]) > max_w ? t_abs(w[j]) : max_w;
+                }
+            } else {
+                /* generalised force along dc/dq = (0, -1, 1): w1 = -w2, w0 = 0 */
+                assert_true(t_abs(w[0]) <= tol);
+                assert_true(fabs((double)w[1] + (double)w[2]) <= 2.0 * tol);
+                if (beyond) {
+                    assert_true(t_abs(w[2]) <= (double)fmax + tol);
+                    assert_true((double)side * (double)w[2] <= tol);
+                    if (approach) {
+                        assert_true((double)side * (double)w[2] < 0.0);
+                    }
+                    max_w = t_abs(w[2]) > max_w ? t_abs(w[2]) : max_w;
+                } else {
+                    assert_true(t_abs(w[2]) <= tol);
+                }
+            }
+        }
+    }
+    return max_w;
+}
+
+/* Claim (row 9): approaching each joint limit (both sides) and the parallelogram coupling
+ * limit at 5 rad/s up to 0.25 rad beyond and retreating: the wall torque is zero inside,
+ * acts only on the joint concerned (coupling: equal and opposite on joints 2 and 3),
+ * pushes back while approaching, never pulls outward while retreating, never exceeds
+ * joint_wall_tau_max (reached exactly at speed), and JOINT_WALL is flagged exactly while
+ * beyond. NOT IMPLEMENTED (so not tested): the libfranka-style position-dependent velocity
+ * limit v_max(q) shrinking to 0 at the limit; the runtime bounds only the wall torque. */
+static void test_row09_joint_walls(void **unused) {
+    ph15_config cfg;
+    int j, side;
+    (void)unused;
+    for (j = 0; j < 4; ++j) {
+        wall_config(&cfg, j < 3);
+        for (side = -1; side <= 1; side += 2) {
+            const double m = wall_run(&cfg, j, side);
+            assert_true(fabs(m - (double)cfg.joint_wall_tau_max) <= 1e-6);
+        }
+    }
+}
+
+/* Claim (row 9, closed loop, default limits): the turret flying into its limit at 2 rad/s
+ * under gravity compensation alone is stopped by the wall (rate-limited, bounded) before
+ * the plausibility margin, pushed back inside, with every sample accepted and the torque
+ * within tau_max and dtau_max dt. */
+static void test_row09_joint_limit_closed_loop(void **unused) {
+    ph15_config cfg;
+    const ph15_real q0[3] = {PH15_R(1.45), PH15_R(0.3), PH15_R(0.5)};
+    double pen = 0.0;
+    int k, reversed = 0, i;
+    (void)unused;
+    ph15_config_default(&cfg);
+    cfg.law = PH15_LAW_V3;
+    set_diag3(cfg.K, PH15_R(0.0));
+    set_diag3(cfg.D, PH15_R(0.0));
+    cfg.ndob_mode = PH15_NDOB_OFF;
+    for (i = 0; i < 3; ++i) {
+        cfg.ws_min[i] = PH15_R(-1.0);
+        cfg.ws_max[i] = PH15_R(1.0);
+    }
+    assert_int_equal(sim_init(&S, &cfg, q0, NULL), PH15_OK);
+    S.pl.qd[0] = PH15_R(2.0);
+    for (k = 0; k < 400; ++k) {
+        const double over = (double)(S.pl.q[0] - cfg.q_max[0]);
+        assert_int_equal(sim_tick(&S), PH15_OK);
+        assert_true(t_within_limits(&cfg, S.out.tau));
+        assert_true(t_rate_ok(&cfg, S.prev.tau, S.out.tau, (double)T_DT));
+        if (S.in.q[0] > cfg.q_max[0]) {
+            assert_true((S.out.flags & PH15_FLAG_JOINT_WALL) != 0u);
+        }
+        pen = over > pen ? over : pen;
+        if (pen > 0.0 && S.pl.qd[0] < PH15_R(0.0)) {
+            reversed = 1;
+        }
+    }
+    assert_true(pen > 0.0 && pen < (double)cfg.q_plausible_margin);
+    assert_true(reversed);
+    print_message("row 9: turret at 2 rad/s penetrates %.4f rad beyond q_max before the wall "
+                  "turns it (margin %.2f)\n", pen, (double)cfg.q_plausible_margin);
+}
+
+/* --- row 10: blocked arm -------------------------------------------------------- */
+
+static uint32_t g_lcg = 7u;
+static int dither_count(void) {
+    g_lcg = g_lcg * 1664525u + 1013904223u;
+    return (int)(g_lcg >> 30) % 3 - 1; /* -1, 0, +1 (bits 30..31: 0..3 -> 0,1,2,0) */
+}
+
+/* Claim (row 10): a blocked arm (held fixed for 10 s, encoder dithering +-1 count) with
+ * the set-point 5 cm away: the demand grows (the observer attributes the obstacle's
+ * reaction to a disturbance) beyond the per-motor limits; every torque stays within
+ * tau_max, SATURATED is flagged, and saturation scales the whole vector (the ratios
+ * tau_i / tau_k of the unlimited demand tau_imp - tau_comp are preserved, the binding
+ * joint sits exactly at its limit); the observer is fed the applied torque, so its
+ * estimate obeys the ZOH convex-combination bound |tau_NDOB| <= max(|z_0|, max|u|) +
+ * |Y qd| with u = Shat qd + ghat - Y qd - tau_applied (hence <= |ghat| + tau_max + |Shat qd|
+ * + 2 |Y qd|). On release no torque step exceeds dtau_max dt; the wound-up compensation
+ * then accelerates the arm (peak speed printed) - if it leaves the plausible speed the
+ * sample is rejected and the fault latches (report: hazard of windup on release). */
+static void test_row10_blocked_arm(void **unused) {
+    ph15_config cfg;
+    ph15_real pi[PH15_NPI];
+    double z0[3], umax[3] = {0, 0, 0}, simple[3] = {0, 0, 0}, peak_speed = 0.0;
+    int k, i, n_dir = 0, sat_tail = 1, first_fault = -1;
+    (void)unused;
+    loaded_config(&cfg, pi);
+    assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
+    assert_int_equal(sim_run(&S, 300), 0);
+    for (i = 0; i < 3; ++i) {
+        z0[i] = t_abs(S.c.state.z[i]);
+    }
+    S.x0[1] += PH15_R(0.05);
+    S.pl.blocked = 1;
+    for (k = 0; k < 10000; ++k) {
+        ph15_model_terms m;
+        ph15_real Sqd[3], d[3];
+        sim_prepare(&S);
+        for (i = 0; i < 3; ++i) {
+            S.in.q[i] += (ph15_real)dither_count() * k_enc_res[i];
+        }
+        assert_int_equal(sim_commit(&S), PH15_OK);
+        assert_true(t_output_finite(&S.out));
+        assert_true(t_within_limits(&cfg, S.out.tau));
+        /* observer bound (u of the previous cycles) */
+        for (i = 0; i < 3; ++i) {
+            const double yqd = fabs((double)(cfg.ndob_Y[i] * S.out.qd[i]));
+            const double bound = (z0[i] > umax[i] ? z0[i] : umax[i]) + yqd;
+            assert_true(t_abs(S.out.tau_ndob[i]) <= bound * (1.0 + 1e-5) + 1e-9);
+        }
+        t_model(S.c.params.pi_model, S.in.q, S.out.qd, &m);
+        ph15_mv(m.S, S.out.qd, Sqd);
+        for (i = 0; i < 3; ++i) {
+            const double yqd = fabs((double)(cfg.ndob_Y[i] * S.out.qd[i]));
+            const double u =
+                fabs((double)(Sqd[i] + m.g[i] - cfg.ndob_Y[i] * S.out.qd[i] - S.out.tau[i]));
+            const double sb = fabs((double)m.g[i]) + (double)cfg.tau_max[i] +
+                              fabs((double)Sqd[i]) + 2.0 * yqd;
+            umax[i] = u > umax[i] ? u : umax[i];
+            simple[i] = sb > simple[i] ? sb : simple[i];
+            d[i] = S.out.tau_imp[i] - S.out.tau_comp[i];
+        }
+        if (k >= 5000 && (S.out.flags & PH15_FLAG_SATURATED) == 0u) {
+            sat_tail = 0;
+        }
+        if ((S.out.flags & PH15_FLAG_SATURATED) != 0u &&
+            (S.out.flags &
+             (PH15_FLAG_RATE_LIMITED | PH15_FLAG_JOINT_WALL | PH15_FLAG_WORKSPACE)) == 0u) {
+            double at_limit = 0.0, dot = 0.0;
+            int a, b;
+            for (a = 0; a < 3; ++a) {
+                for (b = a + 1; b < 3; ++b) {
+                    const double l = (double)S.out.tau[a] * (double)d[b];
+                    const double r = (double)S.out.tau[b] * (double)d[a];
+                    assert_true(fabs(l - r) <= 8.0 * T_EPS * (fabs(l) + fabs(r)) + 1e-300);
+                }
+                at_limit = t_abs(S.out.tau[a]) / (double)cfg.tau_max[a] > at_limit
+                               ? t_abs(S.out.tau[a]) / (double)cfg.tau_max[a] : at_limit;
+                dot += (double)S.out.tau[a] * (double)d[a];
+            }
+            assert_true(fabs(at_limit - 1.0) <= 4.0 * T_EPS);
+            assert_true(dot > 0.0);
+            n_dir += 1;
+        }
+    }
+    assert_true(sat_tail);
+    assert_true(n_dir > 1000);
+    for (i = 0; i < 3; ++i) {
+        assert_true(t_abs(S.out.tau_ndob[i]) <= simple[i]);
+    }
+    print_message("row 10: blocked 10 s: direction preserved in %d saturated cycles; |tau_NDOB| "
+                  "= (%.3f, %.3f, %.3f) <= convex bound (%.3f, %.3f, %.3f) <= simple bound "
+                  "(%.3f, %.3f, %.3f)\n", n_dir, t_abs(S.out.tau_ndob[0]), t_abs(S.out.tau_ndob[1]),
+                  t_abs(S.out.tau_ndob[2]), umax[0], umax[1], umax[2], simple[0], simple[1],
+                  simple[2]);
+    /* release */
+    S.pl.blocked = 0;
+    S.pl.qd[0] = S.pl.qd[1] = S.pl.qd[2] = PH15_R(0.0);
+    for (k = 0; k < 500; ++k) {
+        const ph15_status st = sim_tick(&S);
+        assert_true(st == PH15_OK || st == PH15_REJECTED || st == PH15_FAULTED);
+        assert_true(t_output_finite(&S.out));
+        assert_true(t_within_limits(&cfg, S.out.tau));
+        assert_true(t_rate_ok(&cfg, S.prev.tau, S.out.tau, 2.0 * (double)T_DT));
+        peak_speed = t_max3abs(S.pl.qd) > peak_speed ? t_max3abs(S.pl.qd) : peak_speed;
+        if (st == PH15_FAULTED && first_fault < 0) {
+            first_fault = k;
+            print_message("row 10: release: fault %s after %d ms at %.1f rad/s\n",
+                          ph15_cause_name(S.out.fault), k + 1, t_max3abs(S.pl.qd));
+        }
+    }
+    if (first_fault >= 0) {
+        for (i = 0; i < 3; ++i) {
+            assert_true(S.out.tau[i] == PH15_R(0.0)); /* ramped out within 500 ms */
+        }
+    }
+    print_message("row 10: release: peak joint speed %.1f rad/s (v_max %.0f)\n", peak_speed,
+                  (double)cfg.v_max[0]);
+}
+
+/* Claim (rows 6/10): a blocked arm whose encoder reads perfectly still, set-point 5 cm
+ * away (default K): the observer takes over the obstacle's reaction, the law's own torque
+ * (what the frozen-encoder detector measures) stays below frozen_tau, so the arm is not
+ * mistaken for a frozen encoder: 10 s without a fault, torque saturated and limited. */
+static void test_row10_blocked_still_encoder(void **unused) {
+    ph15_config cfg;
+    ph15_real pi[PH15_NPI], q_still[3];
+    double max_net = 0.0;
+    int k;
+    (void)unused;
+    loaded_config(&cfg, pi);
+    assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
+    assert_int_equal(sim_run(&S, 300), 0);
+    ph15_copy3(S.in.q, q_still);
+    S.x0[1] += PH15_R(0.05);
+    S.pl.blocked = 1;
+    for (k = 0; k < 10000; ++k) {
+        double net;
+        sim_prepare(&S);
+        ph15_copy3(q_still, S.in.q);
+        net = net_torque(&S, S.in.q);
+        max_net = net > max_net ? net : max_net;
+        assert_int_equal(sim_commit(&S), PH15_OK);
+        assert_true(t_within_limits(&cfg, S.out.tau));
+    }
+    assert_true((S.out.flags & PH15_FLAG_SATURATED) != 0u);
+    assert_true(max_net < (double)cfg.frozen_tau);
+    print_message("rows 6/10: blocked arm, still encoder: detector torque <= %.3f N m, no fault "
+                  "in 10 s\n", max_net);
+}
+
+/* --- row 11: observer mode switches --------------------------------------------- */
+
+static void comp_target(const sim *s, ph15_real target[3]) {
+    int i;
+    for (i = 0; i < 3; ++i) {
+        target[i] = s->c.state.mode_active == PH15_NDOB_ONLINE    ? s->out.tau_ndob[i]
+                    : s->c.state.mode_active == PH15_NDOB_OFFLINE ? s->c.state.offline_c[i]
+                                                                  : PH15_R(0.0);
+    }
+}
+
+/* Claim (row 11): ONLINE -> OFFLINE -> ONLINE -> OFF -> ONLINE -> OFFLINE -> OFF switches
+ * mid-motion (a 4 cm, 2 Hz circle: joint speeds > 1 rad/s, an unmodelled 100 g payload so
+ * the estimate is large) are bumpless: the observer state is untouched by the request,
+ * OFFLINE captures the current estimate, the compensation is bit-identical across the
+ * switch cycle and then moves by at most |target - from| dt / blend_time + |d target|
+ * per cycle (linear blend), BLENDING is flagged for blend_time, and the torque changes by
+ * <= dtau_max dt every cycle. */
+static void test_row11_mode_switch_bumpless(void **unused) {
+    static const int32_t modes[6] = {PH15_NDOB_OFFLINE, PH15_NDOB_ONLINE, PH15_NDOB_OFF,
+                                     PH15_NDOB_ONLINE, PH15_NDOB_OFFLINE, PH15_NDOB_OFF};
+    ph15_config cfg;
+    ph15_real p[PH15_NP], pi[PH15_NPI];
+    const double dw = (double)T_DT / 0.05;
+    double worst = 0.0, min_speed = 1e9;
+    int m, k, i;
+    (void)unused;
+    ph15_config_default(&cfg);
+    memcpy(p, cfg.p_model, sizeof(p));
+    p[PH15_P_PAYLOAD_MASS] = PH15_R(0.1); /* unknown to the controller */
+    t_lump(p, pi);
+    assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
+    S.host_qd = 1;
+    S.ref_R = PH15_R(0.04);
+    S.ref_w = PH15_R(12.566370614359172);
+    assert_int_equal(sim_run(&S, 1000), 0);
+    for (m = 0; m < 6; ++m) {
+        ph15_real z_before[3], target_prev[3];
+        double jump = 0.0, max_step = 0.0;
+        assert_int_equal(S.c.params.cfg.blend_time == PH15_R(0.05), 1);
+        ph15_copy3(S.c.state.z, z_before);
+        assert_int_equal(ph15_set_mode(&S.c, modes[m]), PH15_OK);
+        assert_true(t_bits_equal3(S.c.state.z, z_before));
+        min_speed = t_max3abs(S.pl.qd) < min_speed ? t_max3abs(S.pl.qd) : min_speed;
+        comp_target(&S, target_prev);
+        for (k = 0; k < 300; ++k) {
+            ph15_real target[3];
+            assert_int_equal(sim_tick(&S), PH15_OK);
+            assert_true(t_rate_ok(&cfg, S.prev.tau, S.out.tau, (double)T_DT));
+            comp_target(&S, target);
+            if (k == 0) {
+                assert_int_equal(S.c.state.mode_active, modes[m]);
+                assert_true(t_bits_equal3(S.out.tau_comp, S.prev.tau_comp));
+                if (modes[m] == PH15_NDOB_OFFLINE) {
+                    assert_true(t_bits_equal3(S.c.state.offline_c, S.out.tau_ndob));
+                }
+                for (i = 0; i < 3; ++i) {
+                    const double j1 = fabs((double)(target[i] - S.c.state.comp_from[i]));
+                    jump = j1 > jump ? j1 : jump;
+                }
+            } else {
+                for (i = 0; i < 3; ++i) {
+                    const double step = fabs((double)(S.out.tau_comp[i] - S.prev.tau_comp[i]));
+                    const double bound = fabs((double)(target[i] - S.c.state.comp_from[i])) * dw +
+                                         fabs((double)(target[i] - target_prev[i]));
+                    assert_true(step <= bound * (1.0 + 1e-4) + 16.0 * T_EPS);
+                    max_step = step > max_step ? step : max_step;
+                }
+            }
+            if (k <= 48) {
+                assert_true((S.out.flags & PH15_FLAG_BLENDING) != 0u);
+            } else if (k >= 51) {
+                assert_true((S.out.flags & PH15_FLAG_BLENDING) == 0u);
+            }
+            ph15_copy3(target, target_prev);
+        }
+        if (jump > 0.0) {
+            worst = max_step / jump > worst ? max_step / jump : worst;
+        }
+    }
+    assert_true(min_speed > 1.0);
+    print_message("row 11: switches at >= %.1f rad/s; largest per-cycle compensation change = "
+                  "%.3f of the unblended jump\n", min_speed, worst);
+}
+
+/* --- row 12: impedance changes -------------------------------------------------- */
+
+/* Claim (row 12): a 5 cm set-point step through REF_INPUT (accepted: inside
+ * ref_pos_limit) with K = 7.5 and 200 N/m: the torque is rate-limited (RATE_LIMITED on
+ * the step, |d tau| <= dtau_max dt every cycle), never beyond tau_max (K = 200: SATURATED),
+ * every sample accepted, the plant converges to the new set-point (no discontinuity fault);
+ * with ref_smoothing_tau = 0.2 s the used x_d itself moves by at most 5 cm * dt/(tau+dt)
+ * per cycle. K = 200 runs with the host's velocity: with the built-in 50 Hz filtered
+ * difference, NDOB ONLINE and this step the loop diverges (0.57 s, 10.8 rad/s, caught as
+ * encoder_jump; stable with NDOB OFF, with host velocity, or for a 5 mm step) - a tuning
+ * limit reported, not a property asserted. Stiffness cannot change at run time (K is
+ * fixed by ph15_init; a change needs init + reset, restarting the torque from 0). */
+static void test_row12_setpoint_step(void **unused) {
+    static const ph15_real gains[2] = {PH15_R(7.5), PH15_R(200.0)};
+    int g, sm, k, i;
+    (void)unused;
+    for (g = 0; g < 2; ++g) {
+        for (sm = 0; sm < 2; ++sm) {
+            ph15_config cfg;
+            ph15_real pi[PH15_NPI];
+            int n_rate = 0, n_sat = 0;
+            double err = 0.0;
+            loaded_config(&cfg, pi);
+            set_diag3(cfg.K, gains[g]);
+            set_diag3(cfg.D, PH15_R(2.0) * PH15_SQRT(gains[g]) * PH15_R(0.5)); /* ~critical */
+            cfg.ref_smoothing_tau = sm ? PH15_R(0.2) : PH15_R(0.0);
+            assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
+            S.host_qd = g == 1; /* see the claim */
+            assert_int_equal(sim_run(&S, 1000), 0);
+            S.x0[1] += PH15_R(0.05);
+            for (k = 0; k < 3000; ++k) {
+                const ph15_status st = sim_tick(&S);
+                if (st != PH15_OK) {
+                    print_error("K %g smoothing %d cycle %d: %s (%s)\n", (double)gains[g], sm,
+                                k, ph15_status_name(st), ph15_cause_name(S.out.reject_cause));
+                }
+                assert_int_equal(st, PH15_OK);
+                assert_true(t_within_limits(&cfg, S.out.tau));
+                assert_true(t_rate_ok(&cfg, S.prev.tau, S.out.tau, (double)T_DT));
+                n_rate += (S.out.flags & PH15_FLAG_RATE_LIMITED) != 0u;
+                n_sat += (S.out.flags & PH15_FLAG_SATURATED) != 0u;
+                if (k == 0 && !sm) {
+                    assert_true((S.out.flags & PH15_FLAG_RATE_LIMITED) != 0u);
+                }
+                if (sm) {
+                    const double tau = (double)cfg.ref_smoothing_tau, dt = (double)T_DT;
+                    assert_true(fabs((double)(S.out.x_d[1] - S.prev.x_d[1])) <=
+                                0.05 * dt / (tau + dt) * (1.0 + 1e-3) + 1e-7);
+                }
+            }
+            for (i = 0; i < 3; ++i) {
+                const double e = fabs((double)(S.out.x[i] - S.x0[i]));
+                err = e > err ? e : err;
+            }
+            assert_true(err < 2e-3);
+            if (g == 1 && !sm) {
+                assert_true(n_sat > 0);
+            }
+            print_message("row 12: K = %.1f, smoothing %s: %d rate-limited, %d saturated "
+                          "cycles; final error %.2e m\n", (double)gains[g], sm ? "0.2 s" : "off",
+                          n_rate, n_sat, err);
+        }
+    }
+}
+
+/* --- device, numeric, first cause, HOLD ---------------------------------------- */
+
+/* Claim (row 14): device_ok = 0 latches the device fault in the same cycle (0 cycles
+ * latency), before any other check (even with NaN q), with the RAMP reaction, a record
+ * ending at that cycle, and recovery only by ph15_reset. */
+static void test_device_error(void **unused) {
+    int j;
+    (void)unused;
+    for (j = 0; j < 2; ++j) {
+        S = g_warm;
+        sim_prepare(&S);
+        S.in.device_ok = 0;
+        if (j == 1) {
+            S.in.q[0] = t_qnan();
+        }
+        assert_int_equal(sim_commit(&S), PH15_FAULTED);
+        assert_int_equal(S.out.fault, PH15_CAUSE_DEVICE);
+        check_record_at_fault(&S, S.n_log - 1u);
+        check_reaction(&S, TGT_NONE, 0, 0, 60); /* device back: still latched */
+        check_reset_recovers(&S);
+    }
+}
+
+/* Claim: an internal value that becomes non-finite (state corruption: NaN in the observer
+ * state z or the filtered velocity, Inf in the observer input) latches the numeric fault
+ * in that same cycle; the output is never the NaN (finite, within one rate step of the
+ * previous torque, not a limit); RAMP or HOLD (toward the last valid gravity) follows. */
+static void test_numeric_fault(void **unused) {
+    int which, r;
+    (void)unused;
+    for (r = 0; r < 2; ++r) {
+        for (which = 0; which < 3; ++which) {
+            ph15_real prev[3];
+            S = r == 0 ? g_warm : g_warm_hold;
+            ph15_copy3(S.out.tau, prev);
+            if (which == 0) {
+                S.c.state.z[1] = t_qnan();
+            } else if (which == 1) {
+                S.c.state.u_prev[2] = t_inf();
+            } else {
+                S.c.state.qd_filt[0] = t_snan();
+                S.host_qd = 0;
+            }
+            assert_int_equal(sim_tick(&S), PH15_FAULTED);
+            assert_int_equal(S.out.fault, PH15_CAUSE_NUMERIC);
+            assert_true(t_output_finite(&S.out));
+            assert_false(t_at_a_limit(cfg_of(&S), S.out.tau));
+            assert_true(t_rate_ok(cfg_of(&S), prev, S.out.tau, (double)T_DT));
+            check_record_at_fault(&S, S.n_log - 1u);
+            check_reaction(&S, TGT_NONE, 0, 0, 60);
+            check_reset_recovers(&S);
+        }
+    }
+}
+
+/* Claim: the first cause wins: after a q_nonfinite fault, later device errors, bad dt,
+ * stale ids, other NaNs and state corruption leave out.fault = q_nonfinite, and the record
+ * does not change. */
+static void test_first_cause_wins(void **unused) {
+    ph15_record rec0[PH15_RECORD_LEN], rec1[PH15_RECORD_LEN];
+    int32_t n0;
+    int k;
+    (void)unused;
+    S = g_warm;
+    assert_int_equal(expect_latch(&S, TGT_Q, 1, t_qnan(), PH15_CAUSE_Q_NONFINITE, 3), 2);
+    n0 = ph15_record_copy(&S.c.state, rec0, PH15_RECORD_LEN);
+    for (k = 0; k < 6; ++k) {
+        ph15_status st;
+        sim_prepare(&S);
+        switch (k) {
+        case 0: S.in.device_ok = 0; break;
+        case 1: S.in.dt = t_qnan(); break;
+        case 2: S.in.sample_id = S.id; break;
+        case 3: S.in.qd_valid = 1; S.in.qd[0] = t_inf(); break;
+        case 4: S.c.state.z[0] = t_qnan(); break;
+        default: S.in.x_d[2] = t_qnan(); break;
+        }
+        st = sim_commit(&S);
+        assert_int_equal(st, PH15_FAULTED);
+        assert_int_equal(S.out.fault, PH15_CAUSE_Q_NONFINITE);
+        assert_true(t_finite3(S.out.tau));
+    }
+    assert_int_equal(ph15_record_copy(&S.c.state, rec1, PH15_RECORD_LEN), n0);
+    assert_memory_equal(rec0, rec1, (size_t)n0 * sizeof(ph15_record));
+}
+
+/* Claim (R-HOLD): with fault_reaction = HOLD the torque goes, rate-limited, to
+ * g(q_last_valid) - hold_damping qd: with bad samples (NaN q, NaN x_d - a set-point
+ * fault, bad dt) to the gravity of the last valid state with qd = 0; with valid samples
+ * after a stale fault to g(q) - hold_damping qd of each new sample, so an arm caught in
+ * motion is damped (speed below a tenth after 1 s), not driven. */
+static void test_hold_reaction(void **unused) {
+    int j, n;
+    (void)unused;
+    for (j = 0; j < 3; ++j) {
+        n = persistent(&g_warm_hold, TGT_Q, j, t_qnan(), PH15_CAUSE_Q_NONFINITE, 4);
+        assert_int_equal(n, 2);
+        n = persistent(&g_warm_hold, TGT_XD, j, t_qnan(), PH15_CAUSE_REF_NONFINITE, 4);
+        assert_int_equal(n, 2);
+    }
+    n = persistent(&g_warm_hold, TGT_DT, 0, PH15_R(0.0), PH15_CAUSE_DT, 6);
+    assert_int_equal(n, 4);
+    /* stale fault, then valid samples: the hold follows the measured state */
+    {
+        ph15_model_terms m0, m1;
+        const ph15_real zero[3] = {0, 0, 0};
+        double moved = 0.0, speed0;
+        int i;
+        S = g_warm_hold;
+        S.ref_R = PH15_R(0.0);
+        for (n = 0; n < 3; ++n) {
+            sim_prepare(&S);
+            S.in.sample_id = S.id;
+            sim_commit(&S);
+        }
+        assert_int_equal(S.out.fault, PH15_CAUSE_STALE);
+        t_model(S.c.params.pi_model, S.pl.q, zero, &m0);
+        speed0 = t_max3abs(S.pl.qd);
+        check_reaction(&S, TGT_NONE, 0, 0, 1000);
+        t_model(S.c.params.pi_model, S.pl.q, zero, &m1);
+        for (i = 0; i < 3; ++i) {
+            const double d = fabs((double)(m1.x[i] - m0.x[i]));
+            moved = d > moved ? d : moved;
+        }
+        assert_true(speed0 > 0.2);
+        assert_true(t_max3abs(S.pl.qd) < 0.1 * speed0); /* damped, not driven */
+        print_message("R-HOLD: from %.2f rad/s the arm coasts to %.3f rad/s in 1 s, the tip "
+                      "%.1f mm (hold_damping %.2f N m s/rad)\n", speed0, t_max3abs(S.pl.qd),
+                      1e3 * moved, (double)cfg_of(&S)->hold_damping[0]);
+    }
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_row01_q_single_cycle),
+        cmocka_unit_test(test_row01_q_persistent_ramp),
+        cmocka_unit_test(test_row01_q_subnormal_accepted),
+        cmocka_unit_test(test_row02_host_qd),
+        cmocka_unit_test(test_row02_reference),
+        cmocka_unit_test(test_row03_encoder_glitch),
+        cmocka_unit_test(test_row03_encoder_jump_persistent),
+        cmocka_unit_test(test_row04_stale),
+        cmocka_unit_test(test_row05_reordered),
+        cmocka_unit_test(test_row06_frozen_encoder),
+        cmocka_unit_test(test_row06_no_false_positive_at_rest),
+        cmocka_unit_test(test_row07_dt_rejected),
+        cmocka_unit_test(test_row07_dt_jitter_and_stall),
+        cmocka_unit_test(test_row08_singular_static),
+        cmocka_unit_test(test_row08_singular_sweep),
+        cmocka_unit_test(test_row09_joint_walls),
+        cmocka_unit_test(test_row09_joint_limit_closed_loop),
+        cmocka_unit_test(test_row10_blocked_arm),
+        cmocka_unit_test(test_row10_blocked_still_encoder),
+        cmocka_unit_test(test_row11_mode_switch_bumpless),
+        cmocka_unit_test(test_row12_setpoint_step),
+        cmocka_unit_test(test_device_error),
+        cmocka_unit_test(test_numeric_fault),
+        cmocka_unit_test(test_first_cause_wins),
+        cmocka_unit_test(test_hold_reaction),
+    };
+    return cmocka_run_group_tests(tests, group_setup, NULL);
+}
