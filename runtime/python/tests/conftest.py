@@ -19,7 +19,7 @@ class PlantModel:
         return self._cm.lump(p)[0]
 
     def plant(self, p: Any, q0: Any, substeps: int = 1) -> Any:
-        from ph15rt import sim
+        import closed_loop as sim
 
         return sim.Plant(self._cm.functions["dynamics"].fn, self.lump(p), q0,
                          substeps=substeps)

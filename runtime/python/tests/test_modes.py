@@ -9,10 +9,11 @@ through Jᵀ F.
 
 from __future__ import annotations
 
+import closed_loop as sim
 import numpy as np
 import pytest
 
-from ph15rt import binding, sim
+from ph15rt import binding
 from verify import support
 
 DT = 1e-3

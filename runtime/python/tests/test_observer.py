@@ -21,10 +21,11 @@ explained by them.
 
 from __future__ import annotations
 
+import closed_loop as sim
 import numpy as np
 import pytest
 
-from ph15rt import binding, sim
+from ph15rt import binding
 from verify import support
 
 Q0 = np.array([0.2, 0.3, 0.5])

@@ -14,9 +14,10 @@ reproduced here by exact q settling to a bit-identical equilibrium.
 
 from __future__ import annotations
 
+import closed_loop as sim
 import numpy as np
 
-from ph15rt import binding, sim
+from ph15rt import binding
 from verify import support
 
 DT = 1e-3

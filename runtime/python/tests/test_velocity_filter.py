@@ -22,9 +22,10 @@ its error is about Δ/(A √N) ≈ 1e-5 rad = 1.5 µs, so 10 µs on the lag is ~
 
 from __future__ import annotations
 
+import closed_loop as sim
 import numpy as np
 
-from ph15rt import binding, sim
+from ph15rt import binding
 from verify import support
 
 DT = 1e-3
