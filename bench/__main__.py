@@ -1,10 +1,29 @@
-"""Command line: ``python -m bench [--quick] [--skip-verify] ...`` (``make bench``)."""
+"""Command line: ``python -m bench [--quick] [--skip-verify] ...`` (``make bench``).
+
+Runs the model benchmark (bench/model_bench.py, issue #2: build/bench/model.{json,md}) and
+then the runtime benchmark (bench/runtime_bench.py, issue #3: build/bench/runtime.{json,md});
+``--skip-model`` / ``--skip-runtime`` run one of them. ``--help`` lists every option.
+"""
 
 from __future__ import annotations
 
 import sys
+from collections.abc import Sequence
 
-from bench import model_bench
+from bench import model_bench, runtime_bench
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = model_bench.build_parser()
+    runtime_bench.add_arguments(ap)
+    a = ap.parse_args(argv)
+    rc = 0
+    if not a.skip_model:
+        rc |= model_bench.run(model_bench.config_from_args(a))
+    if not a.skip_runtime:
+        rc |= runtime_bench.run(runtime_bench.config_from_args(a))
+    return rc
+
 
 if __name__ == "__main__":
-    sys.exit(model_bench.main())
+    sys.exit(main())

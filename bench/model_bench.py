@@ -162,6 +162,14 @@ class Stat:
         }
 
 
+def repo_relative(path: Path) -> str:
+    """``path`` relative to the repository when it is inside it (``--out`` may be outside)."""
+    try:
+        return str(path.relative_to(REPO))
+    except ValueError:
+        return str(path)
+
+
 def python_env() -> dict[str, str]:
     env = dict(os.environ)
     env["PYTHONPATH"] = str(REPO) + (os.pathsep + env["PYTHONPATH"] if "PYTHONPATH" in env else "")
@@ -1111,26 +1119,33 @@ def _fmt_opt(x: float | None) -> str:
 # --------------------------------------------------------------------------------------
 
 
-def parse_args(argv: Sequence[str] | None) -> Config:
+def build_parser() -> argparse.ArgumentParser:
+    """The options of ``python -m bench`` that the model benchmark reads (bench/__main__.py
+    adds the runtime benchmark's)."""
     ap = argparse.ArgumentParser(
         prog="python -m bench",
         description="Model benchmark (issue #2): pipeline times and the generated C model, "
         "as ratios against baselines measured in the same run.",
     )
-    ap.add_argument("--quick", action="store_true", help="3 rounds x 1 process, 2e5 calls")
+    ap.add_argument("--quick", action="store_true", help="3 rounds x 1 process, fewer calls")
     ap.add_argument("--skip-verify", action="store_true", help="do not time `make verify`")
     ap.add_argument("--skip-derive", action="store_true", help="do not time `make derive`")
     ap.add_argument("--no-callgrind", action="store_true", help="skip instruction counts")
     ap.add_argument(
-        "--no-what-if", action="store_true", help="skip the sin/cos merging experiments"
+        "--no-what-if", action="store_true", help="skip the control experiments (other flags)"
     )
     ap.add_argument("--rounds", type=int, help="rounds per harness process (default 7)")
     ap.add_argument("--procs", type=int, help="harness processes (default 3)")
-    ap.add_argument("--calls", type=int, help="timed calls per entry and round (default 1e6)")
+    ap.add_argument(
+        "--calls", type=int, help="model: timed calls per entry and round (default 1e6)"
+    )
     ap.add_argument("--cpu", type=int, help="CPU to pin timing runs to (default 1)")
     ap.add_argument("--no-pin", action="store_true", help="do not pin timing runs")
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
-    a = ap.parse_args(argv)
+    return ap
+
+
+def config_from_args(a: argparse.Namespace) -> Config:
     quick = a.quick
     return Config(
         rounds=a.rounds or (3 if quick else 7),
@@ -1152,8 +1167,15 @@ def parse_args(argv: Sequence[str] | None) -> Config:
     )
 
 
+def parse_args(argv: Sequence[str] | None) -> Config:
+    return config_from_args(build_parser().parse_args(argv))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    cfg = parse_args(argv)
+    return run(parse_args(argv))
+
+
+def run(cfg: Config) -> int:
     start = time.perf_counter()
     cfg.out.mkdir(parents=True, exist_ok=True)
     results: dict[str, Any] = {
@@ -1179,7 +1201,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     log("building the C harness ...")
     exe, cmds = build_harness(cfg)
-    results["build"] = {"commands": cmds, "binary": str(exe.relative_to(REPO))}
+    results["build"] = {"commands": cmds, "binary": repo_relative(exe)}
     inputs_path = cfg.out / "inputs.bin"
     inputs = write_inputs(inputs_path)
     results["inputs"] = {

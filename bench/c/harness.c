@@ -5,6 +5,13 @@
  *              [-e a,b,...]
  *   ph15_bench -l            list the entries
  *
+ * Compiled with -DBENCH_RUNTIME (bench/runtime_bench.py) it is the runtime benchmark's
+ * driver instead: the entry table is runtime/rt_entries.inc, `-t streams.bin` names the
+ * controller's input stream, every selected entry is prepared (and its stream validated)
+ * by bench_rt_prepare() before the first timed call, and after the last one
+ * bench_rt_report() prints each entry's status/flags summary; the driver exits with 3 if
+ * any timed call did not return PH15_OK.
+ *
  * Each round gives every selected entry `warmup` untimed calls, then `calls` timed calls
  * split into `slices` equal slices; the slices are interleaved round-robin over the
  * entries (slice 1 of every entry, then slice 2, ...), so a burst of other load on the
@@ -27,12 +34,18 @@
 #endif
 
 #include "bench.h"
+#ifdef BENCH_RUNTIME
+#include "rt_bench.h"
+#endif
 
 typedef struct {
   const char* name;
   bench_fn fn;
 } entry;
 
+#ifdef BENCH_RUNTIME
+#include "rt_entries.inc"
+#else
 static const entry ENTRIES[] = {
     {"noop", bench_noop},
     {"trig", bench_trig},
@@ -50,6 +63,7 @@ static const entry ENTRIES[] = {
     {"dynamicsf", bench_dynamicsf},
     {"dynamics_pf", bench_dynamics_pf},
 };
+#endif
 #define N_ENTRIES ((int)(sizeof ENTRIES / sizeof ENTRIES[0]))
 
 static double now_ns(void) {
@@ -77,7 +91,7 @@ static double run_lat(bench_fn f, long n) {
 static void usage(void) {
   fprintf(stderr,
           "usage: ph15_bench -i inputs.bin [-n calls] [-w warmup] [-r rounds] [-s slices]"
-          " [-m thr|lat] [-e entry,...] | -l\n");
+          " [-m thr|lat] [-e entry,...] [-t streams.bin] | -l\n");
 }
 
 static int cmp_double(const void* a, const void* b) {
@@ -96,6 +110,8 @@ static int find_entry(const char* name) {
 
 int main(int argc, char** argv) {
   const char* inputs = NULL;
+  const char* streams = NULL;
+  int rc = 0;
   long calls = 1000000L, warmup = 20000L;
   int rounds = 7, slices = 10, latency = 0, a, e, r, sl;
   int selected[N_ENTRIES], n_sel = 0;
@@ -115,6 +131,8 @@ int main(int argc, char** argv) {
     ++a;
     if (strcmp(opt, "-i") == 0) {
       inputs = val;
+    } else if (strcmp(opt, "-t") == 0) {
+      streams = val;
     } else if (strcmp(opt, "-n") == 0) {
       calls = atol(val);
     } else if (strcmp(opt, "-w") == 0) {
@@ -156,6 +174,17 @@ int main(int argc, char** argv) {
   if (n_sel == 0)
     for (e = 0; e < N_ENTRIES; ++e) selected[n_sel++] = e;
   if (bench_inputs_load(inputs) != 0) return 1;
+#ifdef BENCH_RUNTIME
+  if (!streams || bench_rt_load(streams) != 0) {
+    fprintf(stderr, "the runtime benchmark needs a valid -t streams.bin\n");
+    return 1;
+  }
+  for (e = 0; e < n_sel; ++e)
+    if (bench_rt_prepare(ENTRIES[selected[e]].name) != 0) return 1;
+  fflush(stdout);
+#else
+  (void)streams;
+#endif
 
   {
     static double slice_ns[N_ENTRIES][MAX_SLICES];
@@ -184,6 +213,9 @@ int main(int argc, char** argv) {
       fflush(stdout);
     }
   }
+#ifdef BENCH_RUNTIME
+  if (bench_rt_report() != 0) rc = 3;
+#endif
   printf("checksum %.17g\n", checksum);
-  return 0;
+  return rc;
 }

@@ -1,0 +1,10 @@
+/* Entry: the law code path (rt_lawpath.c: dynamics + law arithmetic, no safety layer), V3. */
+#include "rt_bench.h"
+
+double bench_law_v3(int k, double dep) {
+    bench_rt_ctx *c = &bench_rt_ctx_tab[BENCH_RT_LAW_V3];
+    ph15_input in;
+    (void)k;
+    bench_rt_next(c, dep, &in);
+    return bench_rt_law_path(c, &in);
+}

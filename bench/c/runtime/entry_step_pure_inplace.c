@@ -1,0 +1,15 @@
+/* Entry: ph15_step_pure with s_in == s_out (no state copy), law V2, q only. */
+#include "rt_bench.h"
+
+double bench_step_pure_inplace(int k, double dep) {
+    bench_rt_ctx *c = &bench_rt_ctx_tab[BENCH_RT_STEP_PURE_INPLACE];
+    ph15_input in;
+    ph15_output out;
+    ph15_status st;
+    (void)k;
+    bench_rt_next(c, dep, &in);
+    st = ph15_step_pure(&c->ctl.params, &c->ctl.state, &in, &c->ctl.state, &out);
+    c->status_or |= (uint32_t)st;
+    c->flags_or |= out.flags;
+    return out.tau[0] + out.tau[1] + out.tau[2];
+}

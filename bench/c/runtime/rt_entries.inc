@@ -1,0 +1,20 @@
+/* Entry table of the runtime benchmark (included by harness.c under -DBENCH_RUNTIME). */
+static const entry ENTRIES[] = {
+    {"noop", bench_noop},
+    {"trig", bench_trig},
+    {"dynamics", bench_dynamics},
+    {"rt_input", bench_rt_input},
+    {"step_v1", bench_step_v1},
+    {"step_v2", bench_step_v2},
+    {"step_v2_hostqd", bench_step_v2_hostqd},
+    {"step_v3", bench_step_v3},
+    {"step_pure", bench_step_pure},
+    {"step_pure_inplace", bench_step_pure_inplace},
+    {"law_v1", bench_law_v1},
+    {"law_v2", bench_law_v2},
+    {"law_v3", bench_law_v3},
+    {"rt_check", bench_rt_check},
+    {"rt_walls", bench_rt_walls},
+    {"rt_limit", bench_rt_limit},
+    {"rt_record", bench_rt_record},
+};
