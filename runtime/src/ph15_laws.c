@@ -32,40 +32,31 @@ int ph15_jacobian_inverse(const ph15_params *p, const ph15_real J[9], ph15_real 
     const ph15_real lam2 = damped ? p->cfg.dls_lambda_max * p->cfg.dls_lambda_max *
                                         (PH15_R(1.0) - ratio * ratio)
                                   : PH15_R(0.0);
-    ph15_real A[9], adj[9], inv_det;
-    int i, j, k;
-    for (i = 0; i < 3; ++i) {
-        for (j = 0; j < 3; ++j) {
-            ph15_real acc = PH15_R(0.0);
-            for (k = 0; k < 3; ++k) {
-                acc += J[3 * k + i] * J[3 * k + j];
-            }
-            A[3 * i + j] = acc;
-        }
-    }
-    A[0] += lam2;
-    A[4] += lam2;
-    A[8] += lam2;
-    adj[0] = A[4] * A[8] - A[5] * A[7];
-    adj[1] = A[2] * A[7] - A[1] * A[8];
-    adj[2] = A[1] * A[5] - A[2] * A[4];
-    adj[3] = A[5] * A[6] - A[3] * A[8];
-    adj[4] = A[0] * A[8] - A[2] * A[6];
-    adj[5] = A[2] * A[3] - A[0] * A[5];
-    adj[6] = A[3] * A[7] - A[4] * A[6];
-    adj[7] = A[1] * A[6] - A[0] * A[7];
-    adj[8] = A[0] * A[4] - A[1] * A[3];
-    inv_det = PH15_R(1.0) / (A[0] * adj[0] + A[1] * adj[3] + A[2] * adj[6]);
-    /* Jinv = A^-1 J^T */
-    for (i = 0; i < 3; ++i) {
-        for (j = 0; j < 3; ++j) {
-            ph15_real acc = PH15_R(0.0);
-            for (k = 0; k < 3; ++k) {
-                acc += adj[3 * i + k] * J[3 * j + k];
-            }
-            Jinv[3 * i + j] = acc * inv_det;
-        }
-    }
+    /* A = J^T J + lambda^2 I and its adjugate are symmetric: six entries each, unrolled
+     * (the loop form was 600 instructions at -O2, bench/runtime_bench.py) */
+    const ph15_real a00 = J[0] * J[0] + J[3] * J[3] + J[6] * J[6] + lam2;
+    const ph15_real a11 = J[1] * J[1] + J[4] * J[4] + J[7] * J[7] + lam2;
+    const ph15_real a22 = J[2] * J[2] + J[5] * J[5] + J[8] * J[8] + lam2;
+    const ph15_real a01 = J[0] * J[1] + J[3] * J[4] + J[6] * J[7];
+    const ph15_real a02 = J[0] * J[2] + J[3] * J[5] + J[6] * J[8];
+    const ph15_real a12 = J[1] * J[2] + J[4] * J[5] + J[7] * J[8];
+    const ph15_real c00 = a11 * a22 - a12 * a12;
+    const ph15_real c01 = a02 * a12 - a01 * a22;
+    const ph15_real c02 = a01 * a12 - a02 * a11;
+    const ph15_real c11 = a00 * a22 - a02 * a02;
+    const ph15_real c12 = a01 * a02 - a00 * a12;
+    const ph15_real c22 = a00 * a11 - a01 * a01;
+    const ph15_real inv_det = PH15_R(1.0) / (a00 * c00 + a01 * c01 + a02 * c02);
+    /* Jinv = A^-1 J^T: row i of adj(A) dotted with row j of J */
+    Jinv[0] = (c00 * J[0] + c01 * J[1] + c02 * J[2]) * inv_det;
+    Jinv[1] = (c00 * J[3] + c01 * J[4] + c02 * J[5]) * inv_det;
+    Jinv[2] = (c00 * J[6] + c01 * J[7] + c02 * J[8]) * inv_det;
+    Jinv[3] = (c01 * J[0] + c11 * J[1] + c12 * J[2]) * inv_det;
+    Jinv[4] = (c01 * J[3] + c11 * J[4] + c12 * J[5]) * inv_det;
+    Jinv[5] = (c01 * J[6] + c11 * J[7] + c12 * J[8]) * inv_det;
+    Jinv[6] = (c02 * J[0] + c12 * J[1] + c22 * J[2]) * inv_det;
+    Jinv[7] = (c02 * J[3] + c12 * J[4] + c22 * J[5]) * inv_det;
+    Jinv[8] = (c02 * J[6] + c12 * J[7] + c22 * J[8]) * inv_det;
     return damped;
 }
 

@@ -11,8 +11,7 @@
  * and a constant disturbance is then estimated with exactly the continuous time constant
  * 1/L; forward Euler z+ = (1 - L dt) z + L dt u is the explicit alternative. tau is the
  * torque actually applied (after saturation and rate limiting) so the observer cannot
- * wind up (reliability.md lesson 4). The factors are cached per dt (no exp per cycle at a
- * steady rate).
+ * wind up (reliability.md lesson 4).
  *
  * Compensation (Fig. 1, Sec. IV): OFF -> 0; ONLINE -> tau_NDOB; OFFLINE -> a constant c
  * captured at the switch. Every switch blends linearly from the compensation applied in
@@ -21,11 +20,10 @@
  */
 #include "ph15_internal.h"
 
+/* Recomputed every cycle (3 expm1): a cache keyed on dt made the step's cost depend on
+ * the host's dt jitter (+175 instructions on a miss, bench/runtime_bench.py). */
 static void ndob_factors(const ph15_params *p, ph15_state *s, ph15_real dt) {
     int i;
-    if (dt == s->dt_cached) {
-        return;
-    }
     for (i = 0; i < 3; ++i) {
         const ph15_real Ldt = p->ndob_L[i] * dt;
         s->ndob_a[i] = p->cfg.ndob_discretization == PH15_NDOB_EULER

@@ -326,8 +326,8 @@ typedef struct ph15_state {
     ph15_real x_filt[3];    /**< smoothed reference */
     ph15_real xd_filt[3];
     ph15_real g_hold[3];    /**< gravity torque at the last valid state (HOLD reaction) */
-    ph15_real dt_cached;    /**< dt of the cached observer factors */
-    ph15_real ndob_a[3];    /**< cached e^{-L dt} (ZOH) or 1 - L dt (Euler) */
+    ph15_real dt_cached;    /**< dt of the last observer factors (diagnostic) */
+    ph15_real ndob_a[3];    /**< last e^{-L dt} (ZOH) or 1 - L dt (Euler) */
     ph15_record record[PH15_RECORD_LEN];
 } ph15_state;
 
