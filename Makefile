@@ -6,9 +6,10 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: all help setup derive derive-check build verify test ctest sanitize bench lint clean
+.PHONY: all help setup derive derive-check build verify test ctest sanitize bench lint clean \
+	sim sim-quick firmware install package-test adapters
 
-all: setup derive-check build verify ## main job: set up, check generated/ is fresh, build, run the proofs
+all: setup derive-check build verify sim ## main job: set up, check generated/, build, proofs, the paper's simulations
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  %-14s %s\n", $$1, $$2}'
@@ -65,8 +66,31 @@ bench: setup ## performance figures (ratios against baselines measured in the sa
 	$(PY) -m bench
 
 lint: setup ## static checks
-	$(VENV)/bin/ruff check derive verify bench sim runtime/python
+	$(VENV)/bin/ruff check derive verify bench sim runtime/python firmware packaging adapters conftest.py
+
+sim: build ## the paper's Conditions 1-3 + the pHRI task in closed loop -> out/sim/ (figures, claims)
+	$(PY) -m sim run --no-csv
+
+sim-quick: build ## smoke run: every scenario for 0.5 s -> out/sim-quick/
+	$(PY) -m sim run --quick --no-csv --out out/sim-quick
+
+firmware: build ## Cortex-M4F/M7 builds, size/stack budgets (fails when exceeded), QEMU replay
+	$(MAKE) -C firmware all qemu-test VENV_PY=$(abspath $(PY))
+
+PREFIX ?= /usr/local
+install: ## install the C runtime (headers, libs, CMake + pkg-config packages) into PREFIX
+	cmake -S runtime -B $(RUNTIME_BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	cmake --build $(RUNTIME_BUILD) -j2
+	cmake --install $(RUNTIME_BUILD) --prefix $(PREFIX)
+
+package-test: setup ## install into a temp prefix, build consumers (CMake, pkg-config), build the wheel
+	@$(call run_pytest,packaging/tests -q)
+
+adapters: ## build the OpenHaptics (fake HD API) and Simulink adapters and run their ctest
+	cmake -S adapters -B $(BUILD)/adapters -DCMAKE_BUILD_TYPE=Release >/dev/null
+	cmake --build $(BUILD)/adapters -j2
+	cd $(BUILD)/adapters && ctest --output-on-failure
 
 clean: ## remove build output (keeps .venv and generated/)
-	rm -rf build .pytest_cache .ruff_cache .hypothesis
+	rm -rf build out .pytest_cache .ruff_cache .hypothesis
 	find . -name __pycache__ -type d -not -path './.venv/*' -prune -exec rm -rf {} +

@@ -82,3 +82,87 @@ target_link_libraries(example_servo_loop PRIVATE ph15)
 if(PH15_BUILD_TESTS)
   add_test(NAME example_servo_loop COMMAND example_servo_loop)
 endif()
+
+# ---------------------------------------------------------------------------------------
+# Install and export (issue #6). `cmake --install <build> --prefix <dir>` gives
+#   include/ph15/ph15.h + the generated headers it needs (ph15_gen_params.h, found next to
+#     ph15.h through its quoted #include) and the model's own headers ph15_gen.h (double,
+#     in libph15*) and ph15_genf.h (float, in libph15f*): consumers use -I<prefix>/include
+#     and `#include "ph15/ph15.h"`;
+#   lib/libph15.a, libph15.so (double), libph15f.a, libph15f.so (float; PH15_USE_FLOAT);
+#   lib/cmake/ph15/: find_package(ph15) -> ph15::ph15, ph15::ph15f (static),
+#     ph15::ph15_shared, ph15::ph15f_shared; PH15_USE_FLOAT travels with the float targets;
+#   lib/pkgconfig/ph15.pc, ph15f.pc (relocatable: paths relative to ${pcfiledir}).
+# C only: nothing here (or in the build) needs Python or the CAS; generated/ is committed.
+# Off when the runtime is a subdirectory of another project (sim/, adapters/).
+# ---------------------------------------------------------------------------------------
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(PH15_INSTALL_DEFAULT ON)
+else()
+  set(PH15_INSTALL_DEFAULT OFF)
+endif()
+option(PH15_INSTALL "Generate the install rules and the CMake/pkg-config packages"
+       ${PH15_INSTALL_DEFAULT})
+
+if(PH15_INSTALL)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  set(PH15_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/ph15")
+
+  # soname = the ABI version of ph15.h (bumped on every struct-layout or enum change)
+  file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/include/ph15/ph15.h" PH15_ABI_LINE
+       REGEX "^#define PH15_ABI_VERSION [0-9]+u?$")
+  string(REGEX REPLACE "^#define PH15_ABI_VERSION ([0-9]+)u?$" "\\1" PH15_ABI "${PH15_ABI_LINE}")
+  if(NOT PH15_ABI MATCHES "^[0-9]+$")
+    message(FATAL_ERROR "cannot read PH15_ABI_VERSION from ph15.h")
+  endif()
+  set_target_properties(ph15_shared ph15f_shared PROPERTIES
+    VERSION ${PROJECT_VERSION} SOVERSION ${PH15_ABI})
+
+  # libm by name in the exported interface (the build tree keeps the found absolute path)
+  if(PH15_LIBM)
+    foreach(t ph15 ph15_shared ph15f ph15f_shared)
+      set_property(TARGET ${t} PROPERTY INTERFACE_LINK_LIBRARIES
+        "$<BUILD_INTERFACE:${PH15_LIBM}>" "$<INSTALL_INTERFACE:m>")
+    endforeach()
+    set(PH15_PC_LIBS_PRIVATE "-lm")
+  else()
+    set(PH15_PC_LIBS_PRIVATE "")
+  endif()
+
+  install(TARGETS ph15 ph15_shared ph15f ph15f_shared
+    EXPORT ph15Targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES
+    "${CMAKE_CURRENT_SOURCE_DIR}/include/ph15/ph15.h"
+    "${PH15_GENERATED_DIR}/ph15_gen_params.h"
+    "${PH15_GENERATED_DIR}/ph15_gen.h"
+    "${PH15_GENERATED_DIR}/ph15_genf.h"
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ph15)
+  install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/../LICENSE" DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+  install(EXPORT ph15Targets NAMESPACE ph15:: DESTINATION ${PH15_CMAKE_DIR})
+  configure_package_config_file(cmake/ph15Config.cmake.in
+    "${CMAKE_CURRENT_BINARY_DIR}/ph15Config.cmake" INSTALL_DESTINATION ${PH15_CMAKE_DIR})
+  # 0.x: a minor release may change the ABI, so only the same MAJOR.MINOR is compatible
+  write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/ph15ConfigVersion.cmake"
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+  install(FILES "${CMAKE_CURRENT_BINARY_DIR}/ph15Config.cmake"
+                "${CMAKE_CURRENT_BINARY_DIR}/ph15ConfigVersion.cmake"
+          DESTINATION ${PH15_CMAKE_DIR})
+
+  # pkg-config: prefix relative to the .pc file, so the installed tree may be moved
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+    message(FATAL_ERROR "ph15: CMAKE_INSTALL_LIBDIR and CMAKE_INSTALL_INCLUDEDIR must be "
+                        "relative to the prefix (the .pc files are relocatable)")
+  endif()
+  file(RELATIVE_PATH PH15_PC_UP "/r/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/r")
+  foreach(pc ph15 ph15f)
+    configure_file(cmake/${pc}.pc.in "${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc" @ONLY)
+    install(FILES "${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc"
+            DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  endforeach()
+endif()

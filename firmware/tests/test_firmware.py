@@ -1,0 +1,229 @@
+"""Cortex-M builds of the runtime + generated model (issue #6): size and stack budgets, the
+float build under QEMU against the host double build, the bare-metal ISR example.
+
+Needs the Debian packages gcc-arm-none-eabi and libnewlib-arm-none-eabi (build, sizes,
+stacks) and qemu-system-arm (QEMU tests); without them the tests SKIP and say which. The
+QEMU replay also needs the host libraries (`make build`: build/runtime/libph15.so and
+libph15f.so, or $PH15RT_LIB_DIR). Everything is built by firmware/Makefile into
+build/firmware/ (about 15 s on the 2-core reference machine the first time).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+import tomllib
+from argparse import Namespace
+from functools import cache
+from pathlib import Path
+
+import pytest
+
+FW = Path(__file__).resolve().parents[1]
+ROOT = FW.parent
+OUT = ROOT / "build" / "firmware"
+sys.path.insert(0, str(FW))
+
+import size_report  # noqa: E402
+
+TOOLS = Namespace(nm="arm-none-eabi-nm", size="arm-none-eabi-size",
+                  objdump="arm-none-eabi-objdump")
+HAVE_GCC = shutil.which("arm-none-eabi-gcc") is not None and Path(
+    "/usr/lib/arm-none-eabi/newlib").is_dir()  # libnewlib-arm-none-eabi
+HAVE_QEMU = shutil.which("qemu-system-arm") is not None
+needs_gcc = pytest.mark.skipif(
+    not HAVE_GCC, reason="ARM toolchain not installed (apt-get install gcc-arm-none-eabi "
+    "libnewlib-arm-none-eabi)")
+needs_qemu = pytest.mark.skipif(
+    not (HAVE_GCC and HAVE_QEMU), reason="ARM toolchain or QEMU not installed (apt-get "
+    "install gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)")
+BUDGETS = tomllib.loads((FW / "budgets.toml").read_text())
+
+
+def _make(*targets: str) -> float:
+    """Run firmware/Makefile; fail with its output (compiler errors are failures)."""
+    env = dict(os.environ)
+    args = ["make", "-C", str(FW), "--no-print-directory", *targets]
+    if "PH15RT_LIB_DIR" in env:
+        args.append(f"HOST_LIB_DIR={env['PH15RT_LIB_DIR']}")
+    t0 = time.monotonic()
+    p = subprocess.run(args, capture_output=True, text=True, env=env, check=False)
+    assert p.returncode == 0, f"make {' '.join(targets)} failed:\n{p.stdout[-3000:]}\n" \
+                              f"{p.stderr[-3000:]}"
+    return time.monotonic() - t0
+
+
+@cache
+def built() -> float:
+    return _make("build")
+
+
+@cache
+def target(name: str) -> size_report.Target:
+    built()
+    return size_report.load_target(OUT / name, TOOLS)
+
+
+@cache
+def qemu_images() -> float:
+    built()
+    return _make("qemu-images")
+
+
+def _step_figures(t: size_report.Target) -> tuple[int, int, int, int]:
+    step = t.closure(["ph15_step"])
+    model = sum(t.funcs[k].size for k in step if t.funcs[k].cat == "model")
+    rt = sum(t.funcs[k].size for k in step if t.funcs[k].cat == "runtime")
+    return model, rt, t.stack("ph15_step")[0], len(step)
+
+
+@needs_gcc
+@pytest.mark.parametrize("name", ["m4f", "m7"])
+def test_builds_link_and_call_graph_is_complete(name, proof):
+    """Both Cortex-M builds (M4F float, M7 double) compile warning-free at -O2 with the host's
+    -Werror sets, link the bare-metal ISR example, and every function on the call graph of
+    the public API has a stack figure (no recursion, no dynamic stack allocation)."""
+    seconds = built()
+    t = target(name)
+    for p in size_report.public_functions():
+        if p in t.funcs:
+            t.stack(p)
+    assert not t.problems, t.problems
+    img = {k: sum(r[k] for r in t.linked_cat.values()) for k in ("text", "data", "bss")}
+    model, rt, stack, nfun = _step_figures(t)
+    proof.record(f"{name}: image .text {img['text']} B, .data {img['data']} B, .bss "
+                 f"{img['bss']} B; ph15_step reaches {nfun} functions: model {model} B + "
+                 f"runtime {rt} B .text; worst static stack of ph15_step {stack} B "
+                 f"(build of both targets {seconds:.1f} s)")
+
+
+@needs_gcc
+def test_float_build_has_no_double_arithmetic(proof):
+    """The Cortex-M4F float build links no soft-float double helper (__aeabi_d*, f2d/d2f) and
+    no double libm function (sin, cos, sqrt, expm1, ...): it runs on the single-precision FPU
+    only (-Wdouble-promotion also holds at compile time)."""
+    t = target("m4f")
+    pats = BUDGETS["m4f"]["forbidden_symbols"]
+    hits = sorted(s for s in t.symbols for p in pats if re.fullmatch(
+        p.replace("*", ".*"), s))
+    assert not hits, hits
+    libm = sorted({size_report.member_name(m) for m, _, _ in t.pulled
+                   if size_report.category(m) == "libm"})
+    proof.record(f"m4f: none of {len(pats)} forbidden patterns linked; libm members: "
+                 f"{', '.join(libm)}")
+
+
+@needs_gcc
+@pytest.mark.parametrize("name", ["m4f", "m7"])
+def test_libc_subset(name, proof):
+    """The runtime and the model pull nothing from libc but memcpy and memset (a freestanding-
+    compatible subset, GCC emits them for struct copies/clears); what libm itself pulls in
+    (errno) is reported."""
+    t = target(name)
+    allowed = set(BUDGETS[name]["libc_allowed"])
+    direct, via_libm = [], []
+    for m, ref, sym in t.pulled:
+        if size_report.category(m) != "libc":
+            continue
+        if size_report.category(ref) in ("runtime", "model", "app"):
+            direct.append(sym)
+        else:
+            via_libm.append(f"{size_report.member_name(m)} ({sym})")
+    assert set(direct) <= allowed, direct
+    data = t.linked_cat.get("libc", {}).get("data", 0)
+    proof.record(f"{name}: libc used directly: {', '.join(sorted(direct))}; pulled by libm: "
+                 f"{', '.join(via_libm) or 'nothing'} ({data} B of libc .data in the image)")
+
+
+@needs_gcc
+def test_budget_check_enforces_the_issue_targets(proof, tmp_path):
+    """size_report.py measures the Cortex-M4F float build against firmware/budgets.toml (the
+    issue #6 targets, <= 4 KB .text for model + step and <= 512 B worst stack of ph15_step)
+    and fails the build exactly when a budget is exceeded. The targets themselves are NOT
+    met today (see the proof report line and the issue note); `make firmware` fails for it."""
+    built()
+    cmd = [sys.executable, str(FW / "size_report.py"), "--out", str(OUT), "--budgets"]
+    p = subprocess.run([*cmd, str(FW / "budgets.toml"), "m4f", "m7"],
+                       capture_output=True, text=True, check=False)
+    model, rt, stack, _ = _step_figures(target("m4f"))
+    b = BUDGETS["m4f"]
+    over = model + rt > b["text_step"] or stack > b["stack_step"]
+    proof.record(f"m4f: model + step .text {model + rt} B (budget {b['text_step']}): "
+                 f"{'NOT MET' if model + rt > b['text_step'] else 'met'}; worst static stack "
+                 f"of ph15_step {stack} B (budget {b['stack_step']}): "
+                 f"{'NOT MET' if stack > b['stack_step'] else 'met'}")
+    assert (p.returncode != 0) == over, p.stdout[-2000:]
+    if over:
+        assert "FIRMWARE BUDGET CHECK FAILED:" in p.stdout
+    # the same check passes once the budgets sit above what was measured
+    text = (FW / "budgets.toml").read_text()
+    relaxed = text.replace(f"text_step = {b['text_step']}", f"text_step = {model + rt}")
+    relaxed = relaxed.replace(f"stack_step = {b['stack_step']}", f"stack_step = {stack}")
+    (tmp_path / "budgets.toml").write_text(relaxed)
+    p2 = subprocess.run([*cmd, str(tmp_path / "budgets.toml"), "m4f", "m7"],
+                        capture_output=True, text=True, check=False)
+    assert p2.returncode == 0, p2.stdout[-2000:]
+
+
+@needs_qemu
+def test_qemu_float_build_matches_host_double(proof):
+    """The Cortex-M4F float build, run under qemu-system-arm (mps2-an386) on 2000 recorded
+    cycles of a closed loop (host and filtered velocity, hand force, a stale sample, a gap,
+    ONLINE -> OFFLINE -> AUTO), gives the host double build's statuses and, every cycle, a
+    torque within the derived float bound (16 ε κ(J)² law error + observer accumulation;
+    compare_qemu.py); timer decisions may fall one cycle apart."""
+    qemu_images()
+    import compare_qemu
+
+    c = compare_qemu.compare(OUT / "qemu" / "replay_m4f.elf", OUT / "qemu" / "recorded.npz",
+                             "qemu-system-arm", float(BUDGETS["qemu"]["timeout_s"]))
+    proof.record(compare_qemu.summary(c))
+    assert c.determinism_ok
+    assert not c.status_mismatch, c.status_mismatch
+    assert not c.flag_foreign, c.flag_foreign
+    assert c.max_ratio <= BUDGETS["qemu"]["max_error_over_bound"], c.worst_cycle
+
+
+@needs_qemu
+def test_static_stack_bound_covers_qemu_measurement(proof):
+    """The static worst stack of ph15_step (call graph + frames) is an upper bound of the
+    deepest stack use measured under QEMU by painting the stack before every replayed step."""
+    qemu_images()
+    import compare_qemu
+
+    run = compare_qemu.run_qemu("qemu-system-arm", OUT / "qemu" / "replay_m4f.elf",
+                                float(BUDGETS["qemu"]["timeout_s"]))
+    static, chain = target("m4f").stack("ph15_step")
+    proof.record(f"m4f ph15_step: measured {run.stack} B under QEMU, static bound {static} B "
+                 f"(deepest chain ends in {chain[-1]})")
+    assert 0 < run.stack <= static
+
+
+@needs_qemu
+def test_baremetal_isr_example_runs(proof):
+    """examples/baremetal_isr.c (vector table, SysTick at 1 kHz calling ph15_step, no vendor
+    headers) runs under QEMU for 200 ticks with every step PH15_OK, no fault and no overrun."""
+    qemu_images()
+    import compare_qemu
+
+    t0 = time.monotonic()
+    # -icount: virtual time advances with the instructions executed (2^5 ns each), not with
+    # host time, so the run is deterministic and host effects (QEMU translating the step's
+    # code on its first call took > 1 ms of host time) do not show up as overruns. QEMU is
+    # not cycle-accurate: the ISR length in SysTick counts it prints is no timing figure.
+    p = subprocess.run(["qemu-system-arm", *compare_qemu.QEMU_ARGS, "-icount", "shift=5",
+                        "-kernel",
+                        str(OUT / "qemu" / "baremetal_isr_qemu.elf")], capture_output=True,
+                       text=True, timeout=60, check=False)
+    text = p.stdout + p.stderr
+    proof.record(f"{text.strip().splitlines()[0] if text.strip() else '(no output)'} "
+                 f"({time.monotonic() - t0:.2f} s)")
+    assert p.returncode == 0 and "BAREMETAL OK" in text, text
+    m = re.search(r"ticks (\d+) status (\S+) faults (\d+) overruns (\d+) max_isr_counts "
+                  r"(\d+)", text)
+    assert m and int(m.group(1)) >= 200 and m.group(2) == "PH15_OK"
+    assert int(m.group(3)) == 0 and int(m.group(4)) == 0
