@@ -18,6 +18,7 @@
 #define PH15_SQRT sqrtf
 #define PH15_FABS fabsf
 #define PH15_EXPM1 expm1f
+#define PH15_FMOD fmodf
 #define PH15_GEN_LUMP ph15_genf_lump_eval
 #define PH15_GEN_DYNAMICS ph15_genf_dynamics_eval
 #else
@@ -27,6 +28,7 @@
 #define PH15_SQRT sqrt
 #define PH15_FABS fabs
 #define PH15_EXPM1 expm1
+#define PH15_FMOD fmod
 #define PH15_GEN_LUMP ph15_gen_lump_eval
 #define PH15_GEN_DYNAMICS ph15_gen_dynamics_eval
 #endif

@@ -74,10 +74,11 @@ static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph1
         }
         s->dt_pending = PH15_R(0.0);
         if (cfg->fault_reaction == PH15_REACT_HOLD) {
-            ph15_model_terms m;
-            ph15_model_eval(p, in->q, qd, &m);
+            ph15_real g_model[3]; /* gravity only: the other outputs are not computed */
+            (void)PH15_GEN_DYNAMICS(in->q, qd, p->pi_model, NULL, NULL, NULL, NULL, NULL,
+                                    g_model);
             for (i = 0; i < 3; ++i) {
-                const ph15_real g = cfg->gravity_off ? PH15_R(0.0) : m.g[i];
+                const ph15_real g = cfg->gravity_off ? PH15_R(0.0) : g_model[i];
                 if (ph15_finite(g)) {
                     s->g_hold[i] = g;
                 }
@@ -89,6 +90,12 @@ static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph1
     if (cfg->fault_reaction == PH15_REACT_HOLD) {
         for (i = 0; i < 3; ++i) {
             target[i] = s->g_hold[i] - cfg->hold_damping[i] * qd[i];
+            if (!ph15_finite(target[i])) {
+                /* the damping term overflowed (a huge hold_damping is a valid config): an
+                 * infinite target would come out of ph15_limit_torque as Inf * 0 = NaN.
+                 * Hold gravity alone (or nothing). Reproducer: fuzz/findings/F2_*.bin */
+                target[i] = ph15_finite(s->g_hold[i]) ? s->g_hold[i] : PH15_R(0.0);
+            }
         }
     }
     ph15_copy3(target, tau);
