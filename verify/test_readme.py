@@ -42,3 +42,12 @@ def test_readme_names_existing_tests(proof) -> None:
         if func:
             assert f"def {func}" in text, f"{path}::{func} not found"
     proof.record(f"{len(cited)} citations resolved")
+
+
+def test_readme_images_exist(proof) -> None:
+    """Every image the README shows is in the repository."""
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", README)
+    assert images
+    missing = [i for i in images if not (REPO / i).is_file()]
+    assert not missing, missing
+    proof.record(f"{len(images)} images present")
