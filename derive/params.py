@@ -70,10 +70,16 @@ __all__ = [
 
 _log = logging.getLogger(__name__)
 
-#: The robot file shipped with the repository.
-DEFAULT_ROBOT_FILE: Final[Path] = (
-    Path(__file__).resolve().parents[1] / "params" / "phantom_premium_1_5a.toml"
-)
+def _default_robot_file() -> Path:
+    """params/ of the source tree; in an installed wheel the same file is package data
+    (``derive/robot_data/``, mapped from params/ by pyproject.toml)."""
+    here = Path(__file__).resolve()
+    repo = here.parents[1] / "params" / "phantom_premium_1_5a.toml"
+    return repo if repo.is_file() else here.parent / "robot_data" / "phantom_premium_1_5a.toml"
+
+
+#: The robot file shipped with the repository (or with the installed package).
+DEFAULT_ROBOT_FILE: Final[Path] = _default_robot_file()
 
 #: Schema identifier the loader accepts.
 SCHEMA: Final[str] = "ph15-robot/1"

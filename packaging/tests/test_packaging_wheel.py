@@ -142,11 +142,6 @@ def test_wheel_imports_outside_the_repository(built: Built, tmp_path: Path, proo
         Path(f).parent.name for f in files))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the wheel is not yet self-contained: derive/params.py reads "
-    "<package>/../params/phantom_premium_1_5a.toml (params/ is not package data); likewise "
-    "derive/codegen.py uses ../generated, bench/model_bench.py bench/c/*.c and ph15rt "
-    "../../build/runtime (source-tree paths)"))
 def test_wheel_loads_robot_and_scenarios_outside_the_repository(built: Built,
                                                                  tmp_path: Path) -> None:
     """Unpacked outside the repository, the wheel loads the robot parameter file and every
