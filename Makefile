@@ -7,7 +7,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
 .PHONY: all help setup derive derive-check build verify test ctest sanitize bench lint clean \
-	sim sim-quick firmware install package-test adapters
+	sim sim-quick firmware install package-test adapters soak coverage
 
 all: setup derive-check build verify sim ## main job: set up, check generated/, build, proofs, the paper's simulations
 
@@ -66,7 +66,7 @@ bench: setup ## performance figures (ratios against baselines measured in the sa
 	$(PY) -m bench
 
 lint: setup ## static checks
-	$(VENV)/bin/ruff check derive verify bench sim runtime/python firmware packaging adapters conftest.py
+	$(VENV)/bin/ruff check derive verify bench sim runtime/python firmware packaging adapters soak coverage conftest.py
 
 sim: build ## the paper's Conditions 1-3 + the pHRI task in closed loop -> out/sim/ (figures, claims)
 	$(PY) -m sim run --no-csv
@@ -90,6 +90,13 @@ adapters: ## build the OpenHaptics (fake HD API) and Simulink adapters and run t
 	cmake -S adapters -B $(BUILD)/adapters -DCMAKE_BUILD_TYPE=Release >/dev/null
 	cmake --build $(BUILD)/adapters -j2
 	cd $(BUILD)/adapters && ctest --output-on-failure
+
+SOAK_STEPS ?= 1e7
+soak: build ## closed-loop soak with fault injection (SOAK_STEPS=1e5 for the CI size) -> build/soak/
+	$(PY) soak/run_soak.py --steps $(SOAK_STEPS) --seed 1 --rate 1e-3 --sanitize 1e6
+
+coverage: setup ## line/branch coverage of runtime/src -> build/coverage/; fails on an untaken fault branch
+	$(PY) coverage/run_coverage.py
 
 clean: ## remove build output (keeps .venv and generated/)
 	rm -rf build out .pytest_cache .ruff_cache .hypothesis

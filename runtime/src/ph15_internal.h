@@ -89,7 +89,8 @@ void ph15_model_eval(const ph15_params *p, const ph15_real q[3], const ph15_real
                      ph15_model_terms *m);
 
 /** Damped inverse of J: Jinv = (J^T J + lambda^2 I)^-1 J^T; lambda^2 > 0 only when
- *  |det J| < dls_det_threshold. Returns 1 when damping is active. */
+ *  |det J| < dls_det_threshold. Returns 1 when damping is active (or when det A underflowed
+ *  to 0: then Jinv = 0). */
 int ph15_jacobian_inverse(const ph15_params *p, const ph15_real J[9], ph15_real det_J,
                           ph15_real Jinv[9]);
 

@@ -22,7 +22,11 @@ void ph15_model_eval(const ph15_params *p, const ph15_real q[3], const ph15_real
  * squares (Nakamura & Hanafusa 1986; reliability.md) when |det J| < threshold, with
  * lambda^2 = lambda_max^2 (1 - (det J / threshold)^2), continuous at the threshold. One
  * code path for every pose, so the cost does not depend on the state. det A >= lambda^6 > 0
- * when damped and det A = det(J)^2 >= threshold^2 > 0 otherwise: never a zero division.
+ * when damped and det A = det(J)^2 >= threshold^2 > 0 otherwise - in exact arithmetic. In
+ * floating point an underflowing lambda^2 (a tiny dls_lambda_max, which ph15_init accepts)
+ * or a degenerate model (subnormal lengths) can still make det A exactly 0: then there is
+ * no division (float-divide-by-zero, found by fuzz/targets/fuzz_init.c), Jinv = 0 and the
+ * inverse is reported as damped (f_hat invalid).
  */
 int ph15_jacobian_inverse(const ph15_params *p, const ph15_real J[9], ph15_real det_J,
                           ph15_real Jinv[9]) {
@@ -46,7 +50,9 @@ int ph15_jacobian_inverse(const ph15_params *p, const ph15_real J[9], ph15_real 
     const ph15_real c11 = a00 * a22 - a02 * a02;
     const ph15_real c12 = a01 * a02 - a00 * a12;
     const ph15_real c22 = a00 * a11 - a01 * a01;
-    const ph15_real inv_det = PH15_R(1.0) / (a00 * c00 + a01 * c01 + a02 * c02);
+    const ph15_real den = a00 * c00 + a01 * c01 + a02 * c02;
+    const int degenerate = !(den > PH15_R(0.0)); /* also NaN */
+    const ph15_real inv_det = degenerate ? PH15_R(0.0) : PH15_R(1.0) / den;
     /* Jinv = A^-1 J^T: row i of adj(A) dotted with row j of J */
     Jinv[0] = (c00 * J[0] + c01 * J[1] + c02 * J[2]) * inv_det;
     Jinv[1] = (c00 * J[3] + c01 * J[4] + c02 * J[5]) * inv_det;
@@ -57,7 +63,7 @@ int ph15_jacobian_inverse(const ph15_params *p, const ph15_real J[9], ph15_real 
     Jinv[6] = (c02 * J[0] + c12 * J[1] + c22 * J[2]) * inv_det;
     Jinv[7] = (c02 * J[3] + c12 * J[4] + c22 * J[5]) * inv_det;
     Jinv[8] = (c02 * J[6] + c12 * J[7] + c22 * J[8]) * inv_det;
-    return damped;
+    return damped | degenerate;
 }
 
 void ph15_law_eval(const ph15_params *p, const ph15_model_terms *m, const ph15_real Jinv[9],

@@ -57,6 +57,8 @@ static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph1
                                   int valid, ph15_output *out) {
     const ph15_config *cfg = &p->cfg;
     const ph15_real dt = valid ? in->dt + s->dt_pending : cfg->dt_nominal;
+    /* a device error always ramps to zero: the device may not execute a hold correctly */
+    const int hold = cfg->fault_reaction == PH15_REACT_HOLD && s->fault != PH15_CAUSE_DEVICE;
     ph15_real target[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
     ph15_real qd[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
     ph15_real tau[3];
@@ -73,7 +75,7 @@ static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph1
             }
         }
         s->dt_pending = PH15_R(0.0);
-        if (cfg->fault_reaction == PH15_REACT_HOLD) {
+        if (hold) {
             ph15_real g_model[3]; /* gravity only: the other outputs are not computed */
             (void)PH15_GEN_DYNAMICS(in->q, qd, p->pi_model, NULL, NULL, NULL, NULL, NULL,
                                     g_model);
@@ -87,7 +89,7 @@ static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph1
         ph15_copy3(in->q, s->q_prev);
         s->last_id = in->sample_id;
     }
-    if (cfg->fault_reaction == PH15_REACT_HOLD) {
+    if (hold) {
         for (i = 0; i < 3; ++i) {
             target[i] = s->g_hold[i] - cfg->hold_damping[i] * qd[i];
             if (!ph15_finite(target[i])) {
@@ -162,7 +164,7 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
     ph15_model_terms m;
     ph15_real qd[3], xd[3], x_d[3], xd_d[3], xdd_d[3], Jinv[9];
     ph15_real tau_imp[3], tau_ndob[3], f_hat[3], tau_comp[3], tau[3];
-    ph15_real dt, det_J, net;
+    ph15_real dt, det_J, net, drift, time_old, comp_old;
     uint32_t flags = 0u;
     int32_t cause, id_step;
     int damped, frozen, i;
@@ -186,7 +188,16 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
     }
     dt = in->dt + s->dt_pending;
     velocity(p, s, in, dt, qd, &flags);
-    s->time += dt;
+    time_old = s->time;
+    comp_old = s->time_comp;
+    {
+        /* compensated (Kahan) sum: a float build keeps the time since reset exact to about
+         * one ulp instead of drifting by 0.17 s after 160 s (firmware/README.md) */
+        const ph15_real y = dt - s->time_comp;
+        const ph15_real t = s->time + y;
+        s->time_comp = (t - s->time) - y;
+        s->time = t;
+    }
 
     ph15_model_eval(p, in->q, qd, &m);
     det_J = ph15_det3(m.J);
@@ -198,8 +209,9 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
     ph15_reference_eval(p, s, in, dt, x_d, xd_d, xdd_d);
     ph15_law_eval(p, &m, Jinv, qd, xd, x_d, xd_d, xdd_d, tau_imp);
 
-    if (s->cycles == 0u) {
-        /* first sample after reset: no previous interval; start the estimate at 0 */
+    if (s->dt_cached < PH15_R(0.0)) {
+        /* first sample after reset (not s->cycles == 0: that counter wraps after 2^32
+         * cycles, 49.7 days): no previous interval; start the estimate at 0 */
         for (i = 0; i < 3; ++i) {
             s->z[i] = -cfg->ndob_Y[i] * qd[i];
         }
@@ -220,11 +232,21 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
      * stay still is not detectable without a second sensor (reliability.md). */
     frozen = in->q[0] == s->q_prev[0] && in->q[1] == s->q_prev[1] && in->q[2] == s->q_prev[2];
     net = PH15_R(0.0);
+    drift = PH15_R(0.0);
     for (i = 0; i < 3; ++i) {
         const ph15_real g = cfg->gravity_off ? PH15_R(0.0) : m.g[i];
         net = ph15_max(net, PH15_FABS(s->tau_prev[i] - g + s->comp_prev[i]));
+        /* with the observer online a frozen q lets the compensation wind the torque up
+         * while the law's own torque stays small: a torque drifting away from its value at
+         * the last change of q is the same signature */
+        drift = ph15_max(drift, PH15_FABS(s->tau_prev[i] - s->tau_freeze[i]));
     }
-    s->frozen_t = (frozen && net > cfg->frozen_tau) ? s->frozen_t + dt : PH15_R(0.0);
+    if (!frozen) {
+        ph15_copy3(s->tau_prev, s->tau_freeze);
+    }
+    s->frozen_t = (frozen && (net > cfg->frozen_tau || drift > cfg->frozen_tau))
+                      ? s->frozen_t + dt
+                      : PH15_R(0.0);
 
     if (!ph15_finite3(tau) || !ph15_finite3(tau_ndob) || !ph15_finite3(m.g) ||
         !ph15_finite3(f_hat) || !ph15_finite3(m.x)) {
@@ -233,7 +255,8 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
         latch(s, PH15_CAUSE_ENCODER_FROZEN);
     }
     if (s->fault != PH15_CAUSE_NONE) {
-        s->time -= dt; /* the faulting sample is not an accepted cycle */
+        s->time = time_old; /* the faulting sample is not an accepted cycle */
+        s->time_comp = comp_old;
         return latched_reaction(p, s, in, out);
     }
 

@@ -51,7 +51,7 @@ extern "C" {
 #define PH15_VERSION_MINOR 1
 #define PH15_VERSION_PATCH 0
 /** Bumped whenever a public struct's layout or an enum value changes. */
-#define PH15_ABI_VERSION 1u
+#define PH15_ABI_VERSION 2u
 
 #ifdef PH15_USE_FLOAT
 typedef float ph15_real;
@@ -108,7 +108,8 @@ typedef enum ph15_reference {
 /** Safe reaction of a latched fault (reliability.md (b)). */
 typedef enum ph15_fault_reaction {
     PH15_REACT_RAMP = 0, /**< torque ramps to zero at the rate limit */
-    PH15_REACT_HOLD = 1  /**< gravity compensation of the last valid state + joint damping */
+    PH15_REACT_HOLD = 1  /**< gravity compensation of the last valid state + joint damping
+                              (a device error always ramps: the device cannot be trusted) */
 } ph15_fault_reaction;
 
 /** Why a sample was rejected or a fault latched (first cause wins). */
@@ -214,7 +215,7 @@ typedef struct ph15_config {
     int32_t max_invalid_cycles;  /**< consecutive invalid samples tolerated (R-REJECT) */
     int32_t max_stale_cycles;    /**< consecutive stale/reordered samples tolerated */
     int32_t max_dt_cycles;       /**< consecutive dt rejections tolerated */
-    ph15_real frozen_tau;        /**< [N m] law torque beyond gravity + compensation above which a frozen q is a fault */
+    ph15_real frozen_tau;        /**< [N m] a frozen q is a fault when the law torque beyond gravity + compensation, or the drift of the torque since q last changed, exceeds this */
     ph15_real frozen_time;       /**< [s] how long q may stay bit-identical under that torque */
     int32_t fault_reaction;      /**< ph15_fault_reaction */
     ph15_real hold_damping[3];   /**< [N m s/rad] joint damping of PH15_REACT_HOLD */
@@ -326,8 +327,10 @@ typedef struct ph15_state {
     ph15_real x_filt[3];    /**< smoothed reference */
     ph15_real xd_filt[3];
     ph15_real g_hold[3];    /**< gravity torque at the last valid state (HOLD reaction) */
-    ph15_real dt_cached;    /**< dt of the last observer factors (diagnostic) */
+    ph15_real dt_cached;    /**< dt of the last observer factors; < 0 until the first update */
     ph15_real ndob_a[3];    /**< last e^{-L dt} (ZOH) or 1 - L dt (Euler) */
+    ph15_real time_comp;    /**< [s] compensation of the summed time (Kahan): exact to ~1 ulp in float */
+    ph15_real tau_freeze[3]; /**< [N m] torque when q last changed (frozen-encoder wind-up check) */
     ph15_record record[PH15_RECORD_LEN];
 } ph15_state;
 

@@ -72,7 +72,7 @@ __all__ = [
 # --------------------------------------------------------------------------------------
 
 #: PH15_ABI_VERSION this binding was written for.
-ABI_VERSION = 1
+ABI_VERSION = 2
 #: PH15_NP, PH15_NPI (ph15_gen_params.h), PH15_RECORD_LEN (ph15.h).
 NP = 49
 NPI = 22
@@ -339,6 +339,8 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("g_hold", R, "3"),
         ("dt_cached", R, None),
         ("ndob_a", R, "3"),
+        ("time_comp", R, None),
+        ("tau_freeze", R, "3"),
         ("record", "ph15_record", "PH15_RECORD_LEN"),
     ),
     "ph15_controller": (
