@@ -7,7 +7,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
 .PHONY: all help setup derive derive-check build verify test ctest sanitize bench lint clean \
-	sim sim-quick firmware install package-test adapters soak coverage
+	sim sim-quick firmware install package-test adapters soak coverage fuzz
 
 all: setup derive-check build verify sim ## main job: set up, check generated/, build, proofs, the paper's simulations
 
@@ -65,8 +65,13 @@ test: build sanitize ## every test (C tests, plain and sanitized; Python proofs 
 bench: setup ## performance figures (ratios against baselines measured in the same run)
 	$(PY) -m bench
 
-lint: setup ## static checks
-	$(VENV)/bin/ruff check derive verify bench sim runtime/python firmware packaging adapters soak coverage conftest.py
+lint: setup ## ruff, cppcheck + MISRA, clang-tidy (cert, bugprone), gcc -fanalyzer, Frama-C Eva
+	$(PY) analysis/lint.py --install
+
+FUZZ_SECONDS ?= 60
+FUZZ_FLAGS ?=
+fuzz: setup ## fuzz each target (libFuzzer + ASan/UBSan, atheris) for FUZZ_SECONDS s each
+	$(PY) fuzz/run.py --install --seconds $(FUZZ_SECONDS) $(FUZZ_FLAGS)
 
 sim: build ## the paper's Conditions 1-3 + the pHRI task in closed loop -> out/sim/ (figures, claims)
 	$(PY) -m sim run --no-csv

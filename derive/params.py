@@ -229,7 +229,7 @@ class Device:
         """Rotor inertia reflected to each joint, J_m eta_k^2 [kg m^2]."""
         j = self.rotor_inertia
         eta = self.gear_ratio
-        return (j * eta[0] ** 2, j * eta[1] ** 2, j * eta[2] ** 2)
+        return (j * eta[0] * eta[0], j * eta[1] * eta[1], j * eta[2] * eta[2])
 
 
 @dataclass(frozen=True)
@@ -399,7 +399,10 @@ class _Reader:
     def number(self, x: Any, key: str) -> float:
         if isinstance(x, bool) or not isinstance(x, int | float):
             self.fail(key, f"expected a number, got {_typename(x)}")
-        v = float(x)
+        try:
+            v = float(x)
+        except OverflowError:  # a TOML integer beyond the float range (tomllib: any size)
+            self.fail(key, "number out of range (beyond +-1.8e308)")
         if not math.isfinite(v):
             self.fail(key, f"value must be finite, got {v}")
         return v
@@ -622,11 +625,22 @@ def _read_device(rd: _Reader, obj: Any) -> Device:
             f"{p}.coupling_lower_rad",
             f"coupling limits [{clo:g}, {chi:g}] rad exclude the home pose q = 0",
         )
-    resolution = tuple(2.0 * math.pi / (counts * e) for e in eta)
+    try:
+        resolution = tuple(2.0 * math.pi / (counts * e) for e in eta)
+    except OverflowError:
+        resolution = (0.0, 0.0, 0.0)
+    if not all(math.isfinite(r) and r > 0.0 for r in resolution):
+        rd.fail(
+            f"{p}.encoder_counts_per_motor_rev",
+            "joint resolution 2 pi / (counts * gear_ratio) is not a positive finite number",
+        )
+    jm = rd.scalar(t, "rotor_inertia_kg_m2", p, src, lower=0.0)
+    if not all(math.isfinite(jm * e * e) for e in eta):
+        rd.fail(f"{p}.rotor_inertia_kg_m2", "reflected rotor inertia J_m eta^2 overflows")
     return Device(
         description=description,
         gear_ratio=eta,
-        rotor_inertia=rd.scalar(t, "rotor_inertia_kg_m2", p, src, lower=0.0),
+        rotor_inertia=jm,
         torque_constant=rd.scalar(t, "torque_constant_n_m_per_a", p, src, lower=0.0, strict=True),
         motor_resistance=rd.scalar(
             t, "motor_terminal_resistance_ohm", p, src, lower=0.0, strict=True
@@ -764,7 +778,10 @@ def _read_set(
         tkey = f"{p}.turret"
         mass, com, i_com, _about, _given, _waiver, tsrc = _read_rigid_body(rd, t["turret"], tkey)
         # Moment about the vertical joint-1 axis through O: Iyy(COM) + m (rx^2 + rz^2).
-        turret_iyy = i_com[1][1] + mass * (com[0] ** 2 + com[2] ** 2)
+        # (x * x, not x ** 2: float ** raises OverflowError where * gives inf)
+        turret_iyy = i_com[1][1] + mass * (com[0] * com[0] + com[2] * com[2])
+        if not math.isfinite(turret_iyy):
+            rd.fail(tkey, "turret moment about axis 1, Iyy + m (rx^2 + rz^2), overflows")
         src.update({f"turret.{k}": v for k, v in tsrc.items()})
 
     bodies_obj = rd.names_table(t["bodies"], f"{p}.bodies")
@@ -828,6 +845,10 @@ def load_robot(path: str | Path = DEFAULT_ROBOT_FILE) -> RobotModelFile:
         rd.fail("<toml>", f"cannot read file: {exc.strerror or exc}")
     except tomllib.TOMLDecodeError as exc:
         rd.fail("<toml>", f"TOML syntax error: {exc}")
+    except UnicodeDecodeError as exc:
+        rd.fail("<toml>", f"not UTF-8 text: {exc}")
+    except RecursionError:
+        rd.fail("<toml>", "TOML nesting too deep")
 
     top = rd.table(doc, "", ("schema", "robot", "frame", "mechanism", "device", "sets"))
     schema = rd.text(top, "schema", "")

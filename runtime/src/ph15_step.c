@@ -56,7 +56,16 @@ static void velocity(const ph15_params *p, ph15_state *s, const ph15_input *in,
 static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph15_input *in,
                                   int valid, ph15_output *out) {
     const ph15_config *cfg = &p->cfg;
-    const ph15_real dt = valid ? in->dt + s->dt_pending : cfg->dt_nominal;
+    /* this sample's interval: its dt when valid or at least plausible (the rule reject()
+     * applies to held time), else the nominal period */
+    const ph15_real dt_in = (valid || (ph15_finite(in->dt) && in->dt > PH15_R(0.0) &&
+                                       in->dt <= cfg->dt_max))
+                                ? in->dt
+                                : cfg->dt_nominal;
+    /* time since the last accepted q (velocity, jump check); the torque may have changed in
+     * the previous call, so the rate limit gets only this sample's interval (fuzz/RESULTS.md
+     * finding F1: crediting dt_pending there too counted held time twice) */
+    const ph15_real dt = dt_in + s->dt_pending;
     /* a device error always ramps to zero: the device may not execute a hold correctly */
     const int hold = cfg->fault_reaction == PH15_REACT_HOLD && s->fault != PH15_CAUSE_DEVICE;
     ph15_real target[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
@@ -88,6 +97,8 @@ static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph1
         }
         ph15_copy3(in->q, s->q_prev);
         s->last_id = in->sample_id;
+    } else {
+        s->dt_pending += dt_in;
     }
     if (hold) {
         for (i = 0; i < 3; ++i) {
@@ -101,7 +112,7 @@ static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph1
         }
     }
     ph15_copy3(target, tau);
-    ph15_limit_torque(p, s->tau_prev, dt, tau, &flags);
+    ph15_limit_torque(p, s->tau_prev, dt_in, tau, &flags);
     ph15_copy3(tau, s->tau_prev);
     memset(out, 0, sizeof(*out));
     ph15_copy3(tau, out->tau);

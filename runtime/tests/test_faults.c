@@ -203,11 +203,10 @@ static void check_reaction(sim *s, int tgt, int j, ph15_real v, int cycles) {
     const int32_t cause = s->c.state.fault;
     ph15_record rec0[PH15_RECORD_LEN], rec1[PH15_RECORD_LEN];
     const int32_t n0 = ph15_record_copy(&s->c.state, rec0, PH15_RECORD_LEN);
-    int n_zero = 0, k, i;
+    double budget[3]; /* rate-limit capacity accumulated since the reaction began */
+    int k, i;
     for (i = 0; i < 3; ++i) {
-        const double step = (double)(cfg->dtau_max[i] * cfg->dt_nominal);
-        const int n = (int)ceil(t_abs(s->out.tau[i]) / step) + 1;
-        n_zero = n > n_zero ? n : n_zero;
+        budget[i] = -t_abs(s->out.tau[i]);
     }
     for (k = 1; k <= cycles; ++k) {
         ph15_real prev[3], target[3], g_last[3];
@@ -218,7 +217,13 @@ static void check_reaction(sim *s, int tgt, int j, ph15_real v, int cycles) {
         sim_prepare(s);
         inject(&s->in, tgt, j, v);
         valid = ph15_check_input(&s->c.params, &s->c.state, &s->in) == PH15_CAUSE_NONE;
-        dt_eff = valid ? (double)(s->in.dt + s->c.state.dt_pending) : (double)cfg->dt_nominal;
+        /* the fault path limits the rate over this sample's own interval: its dt when
+         * valid or at least plausible (finite, > 0, <= dt_max), else the nominal period
+         * (fuzz finding F1: held time is not credited twice) */
+        dt_eff = (valid || (isfinite(s->in.dt) && s->in.dt > PH15_R(0.0) &&
+                            s->in.dt <= cfg->dt_max))
+                     ? (double)s->in.dt
+                     : (double)cfg->dt_nominal;
         ph15_copy3(s->c.state.g_hold, g_last);
         st = sim_commit(s);
         assert_int_equal(st, PH15_FAULTED);
@@ -231,7 +236,8 @@ static void check_reaction(sim *s, int tgt, int j, ph15_real v, int cycles) {
             for (i = 0; i < 3; ++i) {
                 assert_true(t_abs(s->out.tau[i]) <= t_abs(prev[i]));
                 assert_true((double)s->out.tau[i] * (double)prev[i] >= 0.0);
-                if (k >= n_zero) {
+                budget[i] += (double)cfg->dtau_max[i] * dt_eff;
+                if (budget[i] > (double)cfg->dtau_max[i] * dt_eff) { /* one step of margin */
                     assert_true(s->out.tau[i] == PH15_R(0.0));
                 }
             }

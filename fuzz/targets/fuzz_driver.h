@@ -1,0 +1,339 @@
+/*
+ * fuzz_driver.h - steps one ph15_controller through a sequence of ph15_input records
+ * decoded from fuzz bytes, carrying the state across the whole sequence, and checks the
+ * runtime's documented output contract after every call (ph15.h):
+ *
+ *   P1  ph15_step on an initialised and reset controller returns PH15_OK, PH15_REJECTED or
+ *       PH15_FAULTED (never a negative status, never a crash or sanitizer report);
+ *   P2  for those statuses out->tau is finite and |tau_i| <= tau_max_i;
+ *   P3  per-cycle change |tau_i - tau_prev_i| <= dtau_max_i * dt, where dt is the time since
+ *       the previous torque change: the sum of the sample intervals of the cycles since then
+ *       (each cycle's interval = in.dt when finite and in (0, dt_max], else dt_nominal - the
+ *       rule ph15_step.c's reject() applies to the time of a held torque). That is the
+ *       STRICT rule (environment PH15_FUZZ_STRICT_RATE=1). By default a FAULTED cycle is
+ *       allowed what ph15_step.c's fault_reaction() grants today: max(interval, dt_nominal)
+ *       plus the time held by the rejections before the fault (see fuzz/RESULTS.md, finding
+ *       F1: the runtime over-credits time there; this keeps the default run on the other
+ *       properties until that is decided);
+ *   P4  PH15_REJECTED holds the previous torque bit for bit and names a cause
+ *       (out->reject_cause in 1..PH15_CAUSE_COUNT-1); PH15_FAULTED names the latched cause
+ *       (out->fault in 1..COUNT-1); PH15_OK has neither;
+ *   P5  a stream of only valid samples since the last reset (finite, in range, fresh ids,
+ *       dt in [dt_min, dt_max], |dq| <= v_max dt, device ok) never faults, except for the
+ *       documented frozen-encoder detection (q bit-identical under torque);
+ *   P6  ph15_set_mode returns PH15_OK for the four modes and PH15_ERR_ARG otherwise;
+ *       ph15_reset returns PH15_OK for a plausible q.
+ *
+ * Record layout (RANGED, FZ_REC bytes): sel, aux, dt(2), dq(3x2), qd(3x2), x_d(3x2),
+ * xd_d(3x2), xdd_d(3x2). sel % 32 picks the kind: 0..15 a valid sample; 16..26 one injected
+ * fault (NaN/Inf/out-of-range q, encoder jump, stale id, reordered id, bad dt, device error,
+ * bad host qd, bad reference); 22 a sample-id gap (valid); 27 set_mode; 28 reset; 29 subnormal
+ * q offsets (valid); 30 dt at an exact bound (valid); 31 a frozen (bit-identical) q (valid).
+ * RAW records are sizeof(ph15_input) bytes copied into the input as they are.
+ */
+#ifndef PH15_FUZZ_DRIVER_H
+#define PH15_FUZZ_DRIVER_H
+
+#include <float.h>
+
+#include "fuzz_common.h"
+#include "ph15/ph15.h"
+
+#ifdef PH15_USE_FLOAT
+#define FZ_TAU_TOL 2e-6 /* float rounding of tau_prev +- dtau_max dt and of the dt sums */
+#define FZ_REAL_MIN FLT_MIN
+#else
+#define FZ_TAU_TOL 1e-12
+#define FZ_REAL_MIN DBL_MIN
+#endif
+
+#define FZ_REC 34
+#define FZ_MAX_RECORDS 256
+
+typedef struct fz_drv {
+    ph15_controller *c;
+    const ph15_config *cfg;
+    ph15_real q[3];     /* last q the driver considers the true reading */
+    uint32_t id;        /* last id the controller used */
+    double tau_prev[3]; /* last torque output (the driver's own copy) */
+    double pending;     /* time since the last torque change, without this cycle */
+    double held;        /* time held by rejections since the last OK cycle or reset */
+    int strict_rate;    /* P3 strict rule for FAULTED cycles too */
+    int valid_stream;   /* only valid samples since the last reset */
+    int check_p5;       /* assert P5 (off for fuzzed configurations: see fuzz_init.c) */
+    int steps;
+    int oks, rejects, faults;
+} fz_drv;
+
+static inline double fz_credit(const ph15_config *cfg, double dt) {
+    return (isfinite(dt) && dt > 0.0 && dt <= (double)cfg->dt_max) ? dt
+                                                                     : (double)cfg->dt_nominal;
+}
+
+static inline void fz_drv_reset_oracle(fz_drv *d) {
+    d->tau_prev[0] = d->tau_prev[1] = d->tau_prev[2] = 0.0;
+    d->pending = 0.0;
+    d->held = 0.0;
+    d->valid_stream = 1;
+    {
+        const char *e = getenv("PH15_FUZZ_STRICT_RATE");
+        d->strict_rate = e != NULL && e[0] == '1';
+    }
+}
+
+/* check P1..P5 for one ph15_step result */
+static inline void fz_check_step(fz_drv *d, const ph15_input *in, ph15_status st,
+                                 const ph15_output *out, int valid_kind, int kind) {
+    const ph15_config *cfg = d->cfg;
+    const double credit = d->pending + fz_credit(cfg, (double)in->dt);
+    int i;
+    FZ_CHECK(st == PH15_OK || st == PH15_REJECTED || st == PH15_FAULTED,
+             "step %d (kind %d): status %d", d->steps, kind, (int)st);
+    for (i = 0; i < 3; ++i) {
+        const double t = (double)out->tau[i];
+        const double lim = (double)cfg->tau_max[i];
+        FZ_CHECK(isfinite(t), "step %d (kind %d, %s): tau[%d] = %g not finite", d->steps, kind,
+                 ph15_status_name(st), i, t);
+        FZ_CHECK(fabs(t) <= lim * (1.0 + FZ_TAU_TOL) + FZ_TAU_TOL,
+                 "step %d (kind %d, %s): |tau[%d]| = %.17g > tau_max %.17g", d->steps, kind,
+                 ph15_status_name(st), i, t, lim);
+    }
+    if (st == PH15_REJECTED) {
+        FZ_CHECK(out->reject_cause > PH15_CAUSE_NONE && out->reject_cause < PH15_CAUSE_COUNT,
+                 "step %d: REJECTED with cause %d", d->steps, (int)out->reject_cause);
+        for (i = 0; i < 3; ++i) {
+            FZ_CHECK(out->tau[i] == (ph15_real)d->tau_prev[i],
+                     "step %d: REJECTED did not hold tau[%d]: %.17g -> %.17g", d->steps, i,
+                     d->tau_prev[i], (double)out->tau[i]);
+        }
+        d->pending = credit;
+        d->held += fz_credit(cfg, (double)in->dt);
+        d->rejects += 1;
+    } else {
+        const double nominal = (double)cfg->dt_nominal;
+        const double c_in = fz_credit(cfg, (double)in->dt);
+        const double allowed = (st == PH15_FAULTED && !d->strict_rate)
+                                   ? (c_in > nominal ? c_in : nominal) + d->held
+                                   : credit;
+        for (i = 0; i < 3; ++i) {
+            const double step = (double)cfg->dtau_max[i] * allowed;
+            const double dtau = fabs((double)out->tau[i] - d->tau_prev[i]);
+            FZ_CHECK(dtau <= step * (1.0 + 1e-9) + FZ_TAU_TOL * (1.0 + fabs(d->tau_prev[i])),
+                     "step %d (kind %d, %s, fault %s): |dtau[%d]| = %.17g > dtau_max dt = "
+                     "%.17g (dt since the last change %.17g s, allowed %.17g s, this in.dt %.17g)",
+                     d->steps, kind, ph15_status_name(st), ph15_cause_name(out->fault), i,
+                     dtau, step, credit, allowed, (double)in->dt);
+        }
+        if (st == PH15_FAULTED) {
+            FZ_CHECK(out->fault > PH15_CAUSE_NONE && out->fault < PH15_CAUSE_COUNT,
+                     "step %d: FAULTED with fault %d", d->steps, (int)out->fault);
+            d->faults += 1;
+        } else {
+            FZ_CHECK(out->fault == PH15_CAUSE_NONE && out->reject_cause == PH15_CAUSE_NONE,
+                     "step %d: OK with fault %d / cause %d", d->steps, (int)out->fault,
+                     (int)out->reject_cause);
+            d->oks += 1;
+            d->held = 0.0;
+        }
+        for (i = 0; i < 3; ++i) {
+            d->tau_prev[i] = (double)out->tau[i];
+        }
+        d->pending = 0.0;
+    }
+    if (!valid_kind) {
+        d->valid_stream = 0;
+    }
+    if (d->check_p5 && d->valid_stream && valid_kind) {
+        FZ_CHECK(st == PH15_OK || (st == PH15_FAULTED && out->fault == PH15_CAUSE_ENCODER_FROZEN),
+                 "step %d (kind %d): valid sample stream gave %s (reject %s, fault %s)",
+                 d->steps, kind, ph15_status_name(st), ph15_cause_name(out->reject_cause),
+                 ph15_cause_name(out->fault));
+    }
+    if (st == PH15_FAULTED) {
+        d->valid_stream = 0; /* nothing more is promised until the next reset */
+    }
+}
+
+static inline ph15_real fz_clampr(ph15_real v, ph15_real lo, ph15_real hi) {
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+static const double k_bad_dt[8] = {0.0, -1.0e-3, 2.0e-3, 10.0e-3, 1.0e300, 4.9e-324, 0.2e-3, 0.0};
+
+/* one ranged record; returns 0 when the input is exhausted */
+static inline int fz_drv_ranged(fz_drv *d, fz_reader *r) {
+    const ph15_config *cfg = d->cfg;
+    ph15_input in;
+    ph15_output out;
+    ph15_status st;
+    uint8_t sel, aux;
+    int kind, j, i, valid_kind = 1;
+    double dt, a;
+    if (fz_left(r) < 2) {
+        return 0;
+    }
+    sel = fz_u8(r);
+    aux = fz_u8(r);
+    kind = sel % 32;
+    j = aux % 3;
+    memset(&in, 0, sizeof in);
+    in.device_ok = 1;
+    dt = fz_range16(r, (double)cfg->dt_min, (double)cfg->dt_max);
+    in.dt = (ph15_real)dt;
+    in.dt = fz_clampr(in.dt, cfg->dt_min, cfg->dt_max);
+    if (kind == 30) { /* dt at an exact bound (valid); before q, whose step depends on it */
+        in.dt = (aux & 8) ? cfg->dt_min : cfg->dt_max;
+        dt = (double)in.dt;
+    }
+    in.sample_id = d->id + 1u;
+    for (i = 0; i < 3; ++i) {
+        /* |dq| <= v_max dt (a 1e-6 margin for rounding) */
+        const double vm = (double)cfg->v_max[i] * (double)in.dt * (1.0 - 1e-6);
+        ph15_real qn = (ph15_real)((double)d->q[i] + fz_sym16(r, vm));
+        in.q[i] = fz_clampr(qn, cfg->q_min[i], cfg->q_max[i]);
+    }
+    in.qd_valid = (aux >> 2) & 1;
+    for (i = 0; i < 3; ++i) {
+        in.qd[i] = (ph15_real)fz_sym16(r, (double)cfg->v_max[i]);
+    }
+    for (i = 0; i < 3; ++i) {
+        in.x_d[i] = (ph15_real)fz_sym16(r, (double)cfg->ref_pos_limit);
+    }
+    for (i = 0; i < 3; ++i) {
+        in.xd_d[i] = (ph15_real)fz_sym16(r, (double)cfg->ref_vel_limit);
+    }
+    for (i = 0; i < 3; ++i) {
+        in.xdd_d[i] = (ph15_real)fz_sym16(r, (double)cfg->ref_acc_limit);
+    }
+    switch (kind) {
+    case 16: /* NaN / signalling-NaN q */
+        in.q[j] = (aux & 8) ? (ph15_real)NAN : (ph15_real)(-(double)NAN);
+        valid_kind = 0;
+        break;
+    case 17:
+        in.q[j] = (aux & 8) ? (ph15_real)INFINITY : (ph15_real)-INFINITY;
+        valid_kind = 0;
+        break;
+    case 18: /* beyond limits + plausibility margin */
+        a = (double)cfg->q_plausible_margin + 1e-3 + (double)(aux >> 4) * 0.5;
+        in.q[j] = (aux & 8) ? (ph15_real)((double)cfg->q_max[j] + a)
+                            : (ph15_real)((double)cfg->q_min[j] - a);
+        valid_kind = 0;
+        break;
+    case 19: /* encoder jump: beyond v_max dt_total + margin */
+        a = (double)cfg->v_max[j] * (d->pending + dt) * 1.01 + (double)cfg->jump_margin[j] +
+            1e-3 * (double)(1 + (aux >> 4));
+        in.q[j] = (ph15_real)((double)d->q[j] + ((aux & 8) ? a : -a));
+        valid_kind = 0;
+        break;
+    case 20: /* stale (repeated id) */
+        in.sample_id = d->id;
+        valid_kind = 0;
+        break;
+    case 21: /* reordered */
+        in.sample_id = d->id - 1u - (uint32_t)(aux >> 3);
+        valid_kind = 0;
+        break;
+    case 22: /* id gap: valid */
+        in.sample_id = d->id + 2u + (uint32_t)(aux >> 3) * 97u;
+        break;
+    case 23: /* bad dt */
+        in.dt = (aux & 8) ? (ph15_real)NAN : (ph15_real)k_bad_dt[(aux >> 4) & 7];
+        if ((aux >> 4) == 7) {
+            in.dt = (ph15_real)INFINITY;
+        }
+        valid_kind = 0;
+        break;
+    case 24:
+        in.device_ok = 0;
+        valid_kind = 0;
+        break;
+    case 25: /* bad host qd (only looked at when use_host_qd && qd_valid) */
+        in.qd_valid = 1;
+        in.qd[j] = (aux & 8) ? (ph15_real)NAN
+                             : (ph15_real)((double)cfg->v_max[j] * (1.0 + 1e-3 * (1 + aux)));
+        valid_kind = 0;
+        break;
+    case 26: /* bad reference (only looked at with PH15_REF_INPUT) */
+        if (aux & 8) {
+            in.x_d[j] = (ph15_real)NAN;
+        } else {
+            in.xd_d[j] = (ph15_real)((double)cfg->ref_vel_limit * 1.5);
+            in.x_d[j] = (ph15_real)((double)cfg->ref_pos_limit * 1.5);
+        }
+        valid_kind = 0;
+        break;
+    case 27: {
+        const int32_t mode = (int32_t)(aux % 6) - 1;
+        st = ph15_set_mode(d->c, mode);
+        FZ_CHECK(st == ((mode >= PH15_NDOB_OFF && mode <= PH15_NDOB_AUTO) ? PH15_OK
+                                                                            : PH15_ERR_ARG),
+                 "set_mode(%d) -> %d", (int)mode, (int)st);
+        return 1;
+    }
+    case 28:
+        st = ph15_reset(d->c, d->q, d->id + (uint32_t)(aux >> 4));
+        FZ_CHECK(st == PH15_OK, "reset at a plausible q -> %d", (int)st);
+        d->id += (uint32_t)(aux >> 4);
+        fz_drv_reset_oracle(d);
+        return 1;
+    case 29: /* subnormal offsets: valid input */
+        for (i = 0; i < 3; ++i) {
+            in.q[i] = fz_clampr(d->q[i] + (ph15_real)FZ_REAL_MIN * (ph15_real)0.25 *
+                                              (ph15_real)(aux & 3),
+                                cfg->q_min[i], cfg->q_max[i]);
+        }
+        break;
+    case 30: /* set above */
+        break;
+    case 31:
+        for (i = 0; i < 3; ++i) {
+            in.q[i] = d->q[i];
+        }
+        break;
+    default:
+        break;
+    }
+    if (cfg->reference != PH15_REF_INPUT && kind == 26) {
+        valid_kind = 1; /* the reference fields are not read */
+    }
+    if (!(cfg->use_host_qd && in.qd_valid) && kind == 25) {
+        valid_kind = 1;
+    }
+    st = ph15_step(d->c, &in, &out);
+    d->steps += 1;
+    fz_check_step(d, &in, st, &out, valid_kind, kind);
+    if (st == PH15_OK) {
+        for (i = 0; i < 3; ++i) {
+            d->q[i] = in.q[i];
+        }
+        d->id = in.sample_id;
+    }
+    return 1;
+}
+
+/* one raw record (a whole ph15_input from the bytes); returns 0 when exhausted */
+static inline int fz_drv_raw(fz_drv *d, fz_reader *r) {
+    ph15_input in;
+    ph15_output out;
+    ph15_status st;
+    if (fz_left(r) < 1) {
+        return 0;
+    }
+    fz_bytes(r, &in, sizeof in);
+    st = ph15_step(d->c, &in, &out);
+    d->steps += 1;
+    fz_check_step(d, &in, st, &out, 0, -1);
+    return 1;
+}
+
+static inline void fz_drv_run(fz_drv *d, fz_reader *r, int raw) {
+    int n;
+    for (n = 0; n < FZ_MAX_RECORDS; ++n) {
+        if (!(raw ? fz_drv_raw(d, r) : fz_drv_ranged(d, r))) {
+            break;
+        }
+    }
+}
+
+#endif /* PH15_FUZZ_DRIVER_H */
