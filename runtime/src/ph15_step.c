@@ -175,7 +175,7 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
     ph15_model_terms m;
     ph15_real qd[3], xd[3], x_d[3], xd_d[3], xdd_d[3], Jinv[9];
     ph15_real tau_imp[3], tau_ndob[3], f_hat[3], tau_comp[3], tau[3];
-    ph15_real dt, det_J, net, drift, time_old, comp_old;
+    ph15_real dt, det_J, net, time_old, comp_old;
     uint32_t flags = 0u;
     int32_t cause, id_step;
     int damped, frozen, i;
@@ -243,21 +243,11 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
      * stay still is not detectable without a second sensor (reliability.md). */
     frozen = in->q[0] == s->q_prev[0] && in->q[1] == s->q_prev[1] && in->q[2] == s->q_prev[2];
     net = PH15_R(0.0);
-    drift = PH15_R(0.0);
     for (i = 0; i < 3; ++i) {
         const ph15_real g = cfg->gravity_off ? PH15_R(0.0) : m.g[i];
         net = ph15_max(net, PH15_FABS(s->tau_prev[i] - g + s->comp_prev[i]));
-        /* with the observer online a frozen q lets the compensation wind the torque up
-         * while the law's own torque stays small: a torque drifting away from its value at
-         * the last change of q is the same signature */
-        drift = ph15_max(drift, PH15_FABS(s->tau_prev[i] - s->tau_freeze[i]));
     }
-    if (!frozen) {
-        ph15_copy3(s->tau_prev, s->tau_freeze);
-    }
-    s->frozen_t = (frozen && (net > cfg->frozen_tau || drift > cfg->frozen_tau))
-                      ? s->frozen_t + dt
-                      : PH15_R(0.0);
+    s->frozen_t = (frozen && net > cfg->frozen_tau) ? s->frozen_t + dt : PH15_R(0.0);
 
     if (!ph15_finite3(tau) || !ph15_finite3(tau_ndob) || !ph15_finite3(m.g) ||
         !ph15_finite3(f_hat) || !ph15_finite3(m.x)) {

@@ -215,7 +215,7 @@ typedef struct ph15_config {
     int32_t max_invalid_cycles;  /**< consecutive invalid samples tolerated (R-REJECT) */
     int32_t max_stale_cycles;    /**< consecutive stale/reordered samples tolerated */
     int32_t max_dt_cycles;       /**< consecutive dt rejections tolerated */
-    ph15_real frozen_tau;        /**< [N m] a frozen q is a fault when the law torque beyond gravity + compensation, or the drift of the torque since q last changed, exceeds this */
+    ph15_real frozen_tau;        /**< [N m] law torque beyond gravity + compensation above which a frozen q is a fault */
     ph15_real frozen_time;       /**< [s] how long q may stay bit-identical under that torque */
     int32_t fault_reaction;      /**< ph15_fault_reaction */
     ph15_real hold_damping[3];   /**< [N m s/rad] joint damping of PH15_REACT_HOLD */
@@ -330,7 +330,6 @@ typedef struct ph15_state {
     ph15_real dt_cached;    /**< dt of the last observer factors; < 0 until the first update */
     ph15_real ndob_a[3];    /**< last e^{-L dt} (ZOH) or 1 - L dt (Euler) */
     ph15_real time_comp;    /**< [s] compensation of the summed time (Kahan): exact to ~1 ulp in float */
-    ph15_real tau_freeze[3]; /**< [N m] torque when q last changed (frozen-encoder wind-up check) */
     ph15_record record[PH15_RECORD_LEN];
 } ph15_state;
 

@@ -340,7 +340,6 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("dt_cached", R, None),
         ("ndob_a", R, "3"),
         ("time_comp", R, None),
-        ("tau_freeze", R, "3"),
         ("record", "ph15_record", "PH15_RECORD_LEN"),
     ),
     "ph15_controller": (
