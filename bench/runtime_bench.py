@@ -940,7 +940,7 @@ _LIBM_TRIG = re.compile(r"^(__)?(sin|cos|sincos)(f)?(_\w+)?$")
 _LIBM_EXP = re.compile(r"^(__)?(expm1|exp)(f)?(_\w+)?$")
 
 GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("validation (ph15_check_input)", ("ph15_check_input", "check_vec")),
+    ("validation (ph15_check_input)", ("ph15_check_input", "usable", "diagnose", "check_vec")),
     ("velocity (filter or host qd)", ("velocity",)),
     (
         "generated dynamics (CasADi code)",
@@ -960,10 +960,13 @@ GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("limiter (saturation + rate)", ("ph15_limit_torque",)),
     ("record push", ("ph15_record_push",)),
     (
-        "step body (step_impl: bookkeeping, checks, outputs)",
-        ("ph15_step", "step_impl", "fill_common", "latch"),
+        "step body (step_impl, run_cycle: bookkeeping, checks, outputs)",
+        ("ph15_step", "step_impl", "run_cycle", "fill_common", "latch", "nonfinite_probe3"),
     ),
-    ("fault paths (reject, fault_reaction)", ("reject", "fault_reaction")),
+    (
+        "fault paths (reject, fault_reaction)",
+        ("reject", "fault_reaction", "latched_reaction"),
+    ),
     ("libc memcpy/memset", ()),
     ("bench wrapper (bench_rt_counted)", ("bench_rt_counted",)),
 )

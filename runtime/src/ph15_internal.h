@@ -33,6 +33,16 @@
 #define PH15_GEN_DYNAMICS ph15_gen_dynamics_eval
 #endif
 
+/* Keeps a function out of its caller so that sibling paths (the accepted cycle, the fault
+ * reaction) do not stack their frames: the worst stack of ph15_step is the maximum of the
+ * two, not the sum (firmware/budgets.toml stack_step). Other compilers: no effect on
+ * correctness, only on the stack figure. */
+#if defined(__GNUC__) || defined(__clang__)
+#define PH15_NOINLINE __attribute__((noinline))
+#else
+#define PH15_NOINLINE
+#endif
+
 /** A constant in the build's scalar type (no double promotion in the float build). */
 #define PH15_R(x) ((ph15_real)(x))
 
@@ -79,11 +89,6 @@ static inline ph15_real ph15_det3(const ph15_real A[9]) {
 }
 
 /* --- modules --------------------------------------------------------------------- */
-
-/** Model terms at one state (controller's estimate parameters). Row-major matrices. */
-typedef struct ph15_model_terms {
-    ph15_real x[3], J[9], Jdot[9], M[9], S[9], g[3];
-} ph15_model_terms;
 
 void ph15_model_eval(const ph15_params *p, const ph15_real q[3], const ph15_real qd[3],
                      ph15_model_terms *m);

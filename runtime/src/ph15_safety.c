@@ -22,7 +22,8 @@ static int32_t check_vec(const ph15_real v[3], ph15_real limit, int32_t nonfinit
     return PH15_CAUSE_NONE;
 }
 
-int32_t ph15_check_input(const ph15_params *p, const ph15_state *s, const ph15_input *in) {
+/* The ordered checks: which cause a sample that failed usable() has (the first wins). */
+static int32_t diagnose(const ph15_params *p, const ph15_state *s, const ph15_input *in) {
     const ph15_config *cfg = &p->cfg;
     const int32_t id_step = (int32_t)(in->sample_id - s->last_id); /* wrap-around safe */
     ph15_real dt_total;
@@ -83,18 +84,62 @@ int32_t ph15_check_input(const ph15_params *p, const ph15_state *s, const ph15_i
     return PH15_CAUSE_NONE;
 }
 
+/* Every condition of diagnose() in one branch-free predicate, for the usual case of a
+ * usable sample. Each comparison is false for NaN, and every bound is finite (ph15_init
+ * rejects non-finite config values; q_prev is an accepted sample), so a range test also
+ * rejects NaN and Inf: usable() is 1 exactly when diagnose() returns PH15_CAUSE_NONE, and
+ * the cost of the ordered cause search (about 200 instructions) is paid only by rejected
+ * samples. */
+static int usable(const ph15_params *p, const ph15_state *s, const ph15_input *in) {
+    const ph15_config *cfg = &p->cfg;
+    const ph15_real m = cfg->q_plausible_margin;
+    const ph15_real dt_total = in->dt + s->dt_pending;
+    int ok = (in->device_ok != 0) & (in->dt >= cfg->dt_min) & (in->dt <= cfg->dt_max) &
+             ((int32_t)(in->sample_id - s->last_id) > 0);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        ok &= (in->q[i] >= cfg->q_min[i] - m) & (in->q[i] <= cfg->q_max[i] + m) &
+              (PH15_FABS(in->q[i] - s->q_prev[i]) <= cfg->v_max[i] * dt_total + cfg->jump_margin[i]);
+    }
+    if (cfg->use_host_qd && in->qd_valid) {
+        for (i = 0; i < 3; ++i) {
+            ok &= PH15_FABS(in->qd[i]) <= cfg->v_max[i];
+        }
+    }
+    if (cfg->reference == PH15_REF_INPUT) {
+        for (i = 0; i < 3; ++i) {
+            ok &= PH15_FABS(in->x_d[i]) <= cfg->ref_pos_limit;
+        }
+        if (cfg->law != PH15_LAW_V3) {
+            for (i = 0; i < 3; ++i) {
+                ok &= (PH15_FABS(in->xd_d[i]) <= cfg->ref_vel_limit) &
+                      (PH15_FABS(in->xdd_d[i]) <= cfg->ref_acc_limit);
+            }
+        }
+    }
+    return ok;
+}
+
+int32_t ph15_check_input(const ph15_params *p, const ph15_state *s, const ph15_input *in) {
+    return usable(p, s, in) ? PH15_CAUSE_NONE : diagnose(p, s, in);
+}
+
 /* Upper and lower walls of one coordinate: a spring-damper that only pushes back into the
- * allowed range, bounded by fmax. Written without branches on the data. */
+ * allowed range, bounded by fmax. pen = lo - v (> 0 below the range) or hi - v (< 0 above
+ * it), else 0; the force k pen - d vd is clamped to [0, fmax] below the range, to [-fmax, 0]
+ * above it and to 0 inside (so the damping never pulls a coordinate out of its range).
+ * Branch-free min/max form (maxsd/minsd, vmaxnm-free selects on Cortex-M): the cost does
+ * not depend on whether a wall is touched. Inputs are finite here (validated q, finite
+ * model; the step's numeric check covers x). */
 static ph15_real wall(ph15_real v, ph15_real vd, ph15_real lo, ph15_real hi, ph15_real k,
                       ph15_real d, ph15_real fmax, int *active) {
-    const ph15_real over = v - hi;
-    const ph15_real under = lo - v;
-    const ph15_real f_hi = over > PH15_R(0.0) ? ph15_clamp(-k * over - d * vd, -fmax, PH15_R(0.0))
-                                              : PH15_R(0.0);
-    const ph15_real f_lo = under > PH15_R(0.0) ? ph15_clamp(k * under - d * vd, PH15_R(0.0), fmax)
-                                               : PH15_R(0.0);
-    *active |= (over > PH15_R(0.0)) | (under > PH15_R(0.0));
-    return f_hi + f_lo;
+    const ph15_real under = ph15_max(lo - v, PH15_R(0.0));
+    const ph15_real over = ph15_max(v - hi, PH15_R(0.0));
+    const ph15_real pen = under - over;
+    const ph15_real f_lo = under > PH15_R(0.0) ? fmax : PH15_R(0.0);
+    const ph15_real f_hi = over > PH15_R(0.0) ? -fmax : PH15_R(0.0);
+    *active |= pen != PH15_R(0.0);
+    return ph15_min(ph15_max(k * pen - d * vd, f_hi), f_lo);
 }
 
 void ph15_walls(const ph15_params *p, const ph15_model_terms *m, const ph15_real q[3],
@@ -175,7 +220,8 @@ void ph15_record_push(ph15_state *s, const ph15_input *in, int32_t status, int32
     ph15_copy3(in->q, r->q);
     ph15_copy3(tau, r->tau);
     ph15_copy3(tau_ndob, r->tau_ndob);
-    s->record_head = (s->record_head + 1) % PH15_RECORD_LEN;
+    /* no modulo: a division (or its multiply-shift) per cycle for a wrap once in 50 */
+    s->record_head = s->record_head + 1 == PH15_RECORD_LEN ? 0 : s->record_head + 1;
     if (s->record_count < PH15_RECORD_LEN) {
         s->record_count += 1;
     }

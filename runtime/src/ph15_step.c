@@ -53,8 +53,9 @@ static void velocity(const ph15_params *p, ph15_state *s, const ph15_input *in,
 }
 
 /* The latched fault's reaction. valid: this cycle's sample passed the checks. */
-static ph15_status fault_reaction(const ph15_params *p, ph15_state *s, const ph15_input *in,
-                                  int valid, ph15_output *out) {
+PH15_NOINLINE static ph15_status fault_reaction(const ph15_params *p, ph15_state *s,
+                                                const ph15_input *in, int valid,
+                                                ph15_output *out) {
     const ph15_config *cfg = &p->cfg;
     /* this sample's interval: its dt when valid or at least plausible (the rule reject()
      * applies to held time), else the nominal period */
@@ -169,36 +170,34 @@ static ph15_status reject(const ph15_params *p, ph15_state *s, const ph15_input 
     return PH15_REJECTED;
 }
 
-static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_input *in,
-                             ph15_output *out) {
+/* 0 * v is +-0 for finite v and NaN for NaN or Inf: the sum over a set of values is finite
+ * exactly when every value is (one isfinite instead of one per value; -O2 without
+ * -ffast-math keeps the multiplications, and test_canary proves the build has no
+ * -ffast-math). */
+static ph15_real nonfinite_probe3(const ph15_real v[3]) {
+    return PH15_R(0.0) * v[0] + PH15_R(0.0) * v[1] + PH15_R(0.0) * v[2];
+}
+
+/* The accepted-sample path. Results go straight into out (no second copy); returns
+ * PH15_CAUSE_NONE, or the cause of a fault it detected (the caller runs the reaction, so
+ * the fault path's stack frame is not stacked on this one). */
+PH15_NOINLINE static int32_t run_cycle(const ph15_params *p, ph15_state *s,
+                                       const ph15_input *in, ph15_output *out) {
     const ph15_config *cfg = &p->cfg;
-    ph15_model_terms m;
-    ph15_real qd[3], xd[3], x_d[3], xd_d[3], xdd_d[3], Jinv[9];
-    ph15_real tau_imp[3], tau_ndob[3], f_hat[3], tau_comp[3], tau[3];
-    ph15_real dt, det_J, net, time_old, comp_old;
+    ph15_model_terms *const m = &s->model; /* work memory in the state, not the stack */
+    ph15_real *const Jinv = s->Jinv;
+    ph15_real tau[3];
+    ph15_real dt, net, probe, time_old, comp_old;
     uint32_t flags = 0u;
-    int32_t cause, id_step;
+    const int32_t id_step = (int32_t)(in->sample_id - s->last_id);
     int damped, frozen, i;
 
-    cause = ph15_check_input(p, s, in);
-    if (s->fault != PH15_CAUSE_NONE) {
-        return fault_reaction(p, s, in, cause == PH15_CAUSE_NONE, out);
-    }
-    if (cause == PH15_CAUSE_DEVICE) {
-        latch(s, cause);
-        return latched_reaction(p, s, in, out);
-    }
-    if (cause != PH15_CAUSE_NONE) {
-        return reject(p, s, in, cause, out);
-    }
-
-    id_step = (int32_t)(in->sample_id - s->last_id);
     if (id_step > 1) {
         flags |= PH15_FLAG_SAMPLE_GAP;
         s->skipped_ids += (uint32_t)(id_step - 1);
     }
     dt = in->dt + s->dt_pending;
-    velocity(p, s, in, dt, qd, &flags);
+    velocity(p, s, in, dt, out->qd, &flags);
     time_old = s->time;
     comp_old = s->time_comp;
     {
@@ -210,61 +209,60 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
         s->time = t;
     }
 
-    ph15_model_eval(p, in->q, qd, &m);
-    det_J = ph15_det3(m.J);
-    damped = ph15_jacobian_inverse(p, m.J, det_J, Jinv);
+    ph15_model_eval(p, in->q, out->qd, m);
+    out->det_J = ph15_det3(m->J);
+    damped = ph15_jacobian_inverse(p, m->J, out->det_J, Jinv);
     if (damped) {
         flags |= PH15_FLAG_DLS | PH15_FLAG_FHAT_INVALID;
     }
-    ph15_mv(m.J, qd, xd);
-    ph15_reference_eval(p, s, in, dt, x_d, xd_d, xdd_d);
-    ph15_law_eval(p, &m, Jinv, qd, xd, x_d, xd_d, xdd_d, tau_imp);
+    ph15_mv(m->J, out->qd, out->xd);
+    ph15_reference_eval(p, s, in, dt, out->x_d, out->xd_d, out->xdd_d);
+    ph15_law_eval(p, m, Jinv, out->qd, out->xd, out->x_d, out->xd_d, out->xdd_d,
+                  out->tau_imp);
 
     if (s->dt_cached < PH15_R(0.0)) {
         /* first sample after reset (not s->cycles == 0: that counter wraps after 2^32
          * cycles, 49.7 days): no previous interval; start the estimate at 0 */
         for (i = 0; i < 3; ++i) {
-            s->z[i] = -cfg->ndob_Y[i] * qd[i];
+            s->z[i] = -cfg->ndob_Y[i] * out->qd[i];
         }
     }
-    ph15_ndob_update(p, s, dt, qd, tau_ndob);
-    ph15_mtv(Jinv, tau_ndob, f_hat); /* f_hat = J^-T tau_NDOB */
-    ph15_compensation(p, s, dt, tau_ndob, f_hat, !damped, tau_comp, &flags);
+    ph15_ndob_update(p, s, dt, out->qd, out->tau_ndob);
+    ph15_mtv(Jinv, out->tau_ndob, out->f_hat); /* f_hat = J^-T tau_NDOB */
+    ph15_compensation(p, s, dt, out->tau_ndob, out->f_hat, !damped, out->tau_comp, &flags);
 
     for (i = 0; i < 3; ++i) {
-        tau[i] = tau_imp[i] - tau_comp[i];
+        tau[i] = out->tau_imp[i] - out->tau_comp[i];
     }
-    ph15_walls(p, &m, in->q, qd, xd, tau, &flags);
+    ph15_walls(p, m, in->q, out->qd, out->xd, tau, &flags);
 
     /* Frozen encoder: q bit-identical while the impedance law itself (the torque beyond
      * gravity and beyond the disturbance compensation) pushes with more than frozen_tau.
      * A load carried by the NDOB or a tool at rest is not such a torque: a robot at rest
      * reads a constant q legitimately. Limits: a frozen encoder on a robot that should
      * stay still is not detectable without a second sensor (reliability.md). */
-    frozen = in->q[0] == s->q_prev[0] && in->q[1] == s->q_prev[1] && in->q[2] == s->q_prev[2];
+    frozen = (in->q[0] == s->q_prev[0]) & (in->q[1] == s->q_prev[1]) &
+             (in->q[2] == s->q_prev[2]);
     net = PH15_R(0.0);
     for (i = 0; i < 3; ++i) {
-        const ph15_real g = cfg->gravity_off ? PH15_R(0.0) : m.g[i];
+        const ph15_real g = cfg->gravity_off ? PH15_R(0.0) : m->g[i];
         net = ph15_max(net, PH15_FABS(s->tau_prev[i] - g + s->comp_prev[i]));
     }
     s->frozen_t = (frozen && net > cfg->frozen_tau) ? s->frozen_t + dt : PH15_R(0.0);
 
-    if (!ph15_finite3(tau) || !ph15_finite3(tau_ndob) || !ph15_finite3(m.g) ||
-        !ph15_finite3(f_hat) || !ph15_finite3(m.x)) {
-        latch(s, PH15_CAUSE_NUMERIC);
-    } else if (s->frozen_t > cfg->frozen_time) {
-        latch(s, PH15_CAUSE_ENCODER_FROZEN);
-    }
-    if (s->fault != PH15_CAUSE_NONE) {
+    /* tau, the estimate, gravity (HOLD), f_hat (detector) and x (walls) must be finite */
+    probe = nonfinite_probe3(tau) + nonfinite_probe3(out->tau_ndob) + nonfinite_probe3(m->g) +
+            nonfinite_probe3(out->f_hat) + nonfinite_probe3(m->x);
+    if (!ph15_finite(probe) || s->frozen_t > cfg->frozen_time) {
         s->time = time_old; /* the faulting sample is not an accepted cycle */
         s->time_comp = comp_old;
-        return latched_reaction(p, s, in, out);
+        return ph15_finite(probe) ? PH15_CAUSE_ENCODER_FROZEN : PH15_CAUSE_NUMERIC;
     }
 
     ph15_limit_torque(p, s->tau_prev, dt, tau, &flags);
-    ph15_ndob_input(p, s, &m, qd, tau);
+    ph15_ndob_input(p, s, m, out->qd, tau);
     for (i = 0; i < 3; ++i) {
-        s->g_hold[i] = cfg->gravity_off ? PH15_R(0.0) : m.g[i];
+        s->g_hold[i] = cfg->gravity_off ? PH15_R(0.0) : m->g[i];
     }
     ph15_copy3(tau, s->tau_prev);
     ph15_copy3(in->q, s->q_prev);
@@ -276,22 +274,31 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
     s->dt_run = 0;
 
     ph15_copy3(tau, out->tau);
-    ph15_copy3(tau_imp, out->tau_imp);
-    ph15_copy3(tau_ndob, out->tau_ndob);
-    ph15_copy3(tau_comp, out->tau_comp);
-    ph15_copy3(f_hat, out->f_hat);
-    ph15_copy3(m.x, out->x);
-    ph15_copy3(xd, out->xd);
-    ph15_copy3(x_d, out->x_d);
-    ph15_copy3(xd_d, out->xd_d);
-    ph15_copy3(xdd_d, out->xdd_d);
-    ph15_copy3(qd, out->qd);
-    out->det_J = det_J;
+    ph15_copy3(m->x, out->x);
     out->flags = flags;
     out->reject_cause = PH15_CAUSE_NONE;
     fill_common(s, out);
-    ph15_record_push(s, in, PH15_OK, PH15_CAUSE_NONE, flags, tau, tau_ndob);
-    return PH15_OK;
+    ph15_record_push(s, in, PH15_OK, PH15_CAUSE_NONE, flags, tau, out->tau_ndob);
+    return PH15_CAUSE_NONE;
+}
+
+static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_input *in,
+                             ph15_output *out) {
+    int32_t cause = ph15_check_input(p, s, in);
+    if (s->fault != PH15_CAUSE_NONE) {
+        return fault_reaction(p, s, in, cause == PH15_CAUSE_NONE, out);
+    }
+    if (cause == PH15_CAUSE_NONE) {
+        cause = run_cycle(p, s, in, out);
+        if (cause == PH15_CAUSE_NONE) {
+            return PH15_OK;
+        }
+        /* a fault found in the cycle (run_cycle took back the time it had advanced) */
+    } else if (cause != PH15_CAUSE_DEVICE) {
+        return reject(p, s, in, cause, out);
+    }
+    latch(s, cause);
+    return latched_reaction(p, s, in, out);
 }
 
 ph15_status ph15_step_pure(const ph15_params *params, const ph15_state *s_in,

@@ -51,7 +51,7 @@ extern "C" {
 #define PH15_VERSION_MINOR 1
 #define PH15_VERSION_PATCH 0
 /** Bumped whenever a public struct's layout or an enum value changes. */
-#define PH15_ABI_VERSION 2u
+#define PH15_ABI_VERSION 3u
 
 #ifdef PH15_USE_FLOAT
 typedef float ph15_real;
@@ -284,6 +284,17 @@ typedef struct ph15_record {
     ph15_real tau_ndob[3];
 } ph15_record;
 
+/** Model terms at one state, evaluated with the controller's estimate parameters
+ *  (generated/ph15_gen.h: ph15_gen_dynamics). Row-major 3x3 matrices, SI units. */
+typedef struct ph15_model_terms {
+    ph15_real x[3];    /**< [m] tip position x(q) */
+    ph15_real J[9];    /**< [m/rad] J = dx/dq */
+    ph15_real Jdot[9]; /**< [m/(rad s)] dJ/dt */
+    ph15_real M[9];    /**< [kg m^2] inertia matrix Mhat */
+    ph15_real S[9];    /**< [kg m^2/s] Christoffel matrix Shat (S qd = Coriolis + centrifugal) */
+    ph15_real g[3];    /**< [N m] gravity torque ghat */
+} ph15_model_terms;
+
 /** Immutable after ph15_init(): the validated config plus derived constants. */
 typedef struct ph15_params {
     ph15_config cfg;
@@ -331,6 +342,12 @@ typedef struct ph15_state {
     ph15_real ndob_a[3];    /**< last e^{-L dt} (ZOH) or 1 - L dt (Euler) */
     ph15_real time_comp;    /**< [s] compensation of the summed time (Kahan): exact to ~1 ulp in float */
     ph15_record record[PH15_RECORD_LEN];
+    /* Work memory of ph15_step (caller-owned, like CasADi's work arrays): the model terms
+     * and J^-1 of the cycle live here instead of on the stack, which keeps the firmware
+     * stack budget (firmware/budgets.toml). Written before being read in every accepted
+     * cycle; after a PH15_OK step they hold that cycle's terms (useful for logging). */
+    ph15_model_terms model; /**< model terms at the last accepted sample */
+    ph15_real Jinv[9];      /**< damped J^-1 at the last accepted sample [rad/m] */
 } ph15_state;
 
 /** The stateful controller used by ph15_step(). */

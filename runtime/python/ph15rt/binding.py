@@ -72,7 +72,7 @@ __all__ = [
 # --------------------------------------------------------------------------------------
 
 #: PH15_ABI_VERSION this binding was written for.
-ABI_VERSION = 2
+ABI_VERSION = 3
 #: PH15_NP, PH15_NPI (ph15_gen_params.h), PH15_RECORD_LEN (ph15.h).
 NP = 49
 NPI = 22
@@ -294,6 +294,14 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("tau", R, "3"),
         ("tau_ndob", R, "3"),
     ),
+    "ph15_model_terms": (
+        ("x", R, "3"),
+        ("J", R, "9"),
+        ("Jdot", R, "9"),
+        ("M", R, "9"),
+        ("S", R, "9"),
+        ("g", R, "3"),
+    ),
     "ph15_params": (
         ("cfg", "ph15_config", None),
         ("pi_model", R, "PH15_NPI"),
@@ -341,6 +349,8 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("ndob_a", R, "3"),
         ("time_comp", R, None),
         ("record", "ph15_record", "PH15_RECORD_LEN"),
+        ("model", "ph15_model_terms", None),
+        ("Jinv", R, "9"),
     ),
     "ph15_controller": (
         ("params", "ph15_params", None),
@@ -355,6 +365,7 @@ STRUCT_ATTRS: dict[str, tuple[str, str | None]] = {
     "ph15_input": ("Input", "ph15_sizeof_input"),
     "ph15_output": ("Output", "ph15_sizeof_output"),
     "ph15_record": ("Record", None),  # no sizeof function: checked inside ph15_state
+    "ph15_model_terms": ("ModelTerms", None),  # likewise
     "ph15_params": ("Params", "ph15_sizeof_params"),
     "ph15_state": ("State", "ph15_sizeof_state"),
     "ph15_controller": ("ControllerC", "ph15_sizeof_controller"),
@@ -373,6 +384,7 @@ class Types:
     Input: type[ctypes.Structure]
     Output: type[ctypes.Structure]
     Record: type[ctypes.Structure]
+    ModelTerms: type[ctypes.Structure]
     Params: type[ctypes.Structure]
     State: type[ctypes.Structure]
     ControllerC: type[ctypes.Structure]
