@@ -141,6 +141,8 @@ CONFIG_FIELDS: Final[dict[str, tuple[str, int]]] = {
     "joint_wall_k": ("real", 0),
     "joint_wall_d": ("real", 0),
     "joint_wall_tau_max": ("real", 0),
+    "joint_brake_acc": ("real", 0),
+    "joint_brake_d": ("real", 0),
     "ws_min": ("real", 3),
     "ws_max": ("real", 3),
     "ws_wall_k": ("real", 0),

@@ -98,6 +98,14 @@ void ph15_config_default(ph15_config *cfg) {
     cfg->joint_wall_k = PH15_R(10.0); /* MAHI's hard-stop springs */
     cfg->joint_wall_d = PH15_R(0.1);
     cfg->joint_wall_tau_max = PH15_R(0.5);
+    /* 40 rad/s^2: the bounded braking torque (0.5 N m) decelerates the heaviest axis (the
+     * turret with the arm out: Mhat_11 <= 4.9e-3 kg m^2 over the joint box with the default
+     * p_model) at >= 100 rad/s^2, and joints 2, 3 (Mhat_22 = 2.4e-3, Mhat_33 = 0.9e-3) even
+     * against gravity, so the assumed deceleration is reachable with margin. At the
+     * surgeon's 0.5 rad/s the limit starts 0.003 rad before the stop, at 2 rad/s 0.05 rad
+     * before it. Gain: the hard-stop damping (0.1 N m s/rad). */
+    cfg->joint_brake_acc = PH15_R(40.0);
+    cfg->joint_brake_d = PH15_R(0.1);
     set3(cfg->ws_min, PH15_R(-0.15), PH15_R(-0.15), PH15_R(-0.20));
     set3(cfg->ws_max, PH15_R(0.15), PH15_R(0.20), PH15_R(0.20));
     cfg->ws_wall_k = PH15_R(200.0);
@@ -333,6 +341,8 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     nonneg_n(c, "joint_wall_k", &cfg->joint_wall_k, 1);
     nonneg_n(c, "joint_wall_d", &cfg->joint_wall_d, 1);
     nonneg_n(c, "joint_wall_tau_max", &cfg->joint_wall_tau_max, 1);
+    positive_n(c, "joint_brake_acc", &cfg->joint_brake_acc, 1);
+    nonneg_n(c, "joint_brake_d", &cfg->joint_brake_d, 1);
     if (finite_n(c, "ws_min", cfg->ws_min, 3) && finite_n(c, "ws_max", cfg->ws_max, 3)) {
         for (i = 0; i < 3; ++i) {
             if (!(cfg->ws_min[i] < cfg->ws_max[i])) {

@@ -126,7 +126,7 @@ void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
 void ph15_mode_switch(const ph15_params *p, ph15_state *s, int32_t new_active,
                       const ph15_real tau_ndob[3]);
 
-/** Joint-limit and workspace walls added to tau. */
+/** Joint-limit walls, the speed limit near the joint limits and workspace walls added to tau. */
 void ph15_walls(const ph15_params *p, const ph15_model_terms *m, const ph15_real q[3],
                 const ph15_real qd[3], const ph15_real xd[3], ph15_real tau[3],
                 uint32_t *flags);

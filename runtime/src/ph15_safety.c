@@ -142,21 +142,42 @@ static ph15_real wall(ph15_real v, ph15_real vd, ph15_real lo, ph15_real hi, ph1
     return ph15_min(ph15_max(k * pen - d * vd, f_hi), f_lo);
 }
 
+/* Speed limit near a coordinate's limits (reliability.md (b) row 9; libfranka limits the
+ * commanded joint velocity by v_max(q) the same way): moving toward the limit ahead at
+ * distance d, the coordinate can still stop with deceleration a if |vd| <= sqrt(2 a d);
+ * any excess is braked by gain * excess, bounded by fmax, against the motion. Beyond the
+ * limit d is 0, so every outward motion is braked (the wall pushes back in as well). One
+ * sqrt per coordinate on every cycle: the cost does not depend on the state. */
+static ph15_real brake(ph15_real v, ph15_real vd, ph15_real lo, ph15_real hi, ph15_real a,
+                       ph15_real gain, ph15_real fmax, int *active) {
+    const ph15_real ahead = vd > PH15_R(0.0) ? hi - v : v - lo;
+    const ph15_real v_allow = PH15_SQRT(PH15_R(2.0) * a * ph15_max(ahead, PH15_R(0.0)));
+    const ph15_real excess = PH15_FABS(vd) - v_allow;
+    const ph15_real f = ph15_min(gain * ph15_max(excess, PH15_R(0.0)), fmax);
+    *active |= excess > PH15_R(0.0);
+    return vd > PH15_R(0.0) ? -f : f;
+}
+
 void ph15_walls(const ph15_params *p, const ph15_model_terms *m, const ph15_real q[3],
                 const ph15_real qd[3], const ph15_real xd[3], ph15_real tau[3],
                 uint32_t *flags) {
     const ph15_config *cfg = &p->cfg;
     int joint = 0;
     int ws = 0;
+    int fast = 0;
     ph15_real F[3], tw[3], wc;
     int i;
     for (i = 0; i < 3; ++i) {
         tau[i] += wall(q[i], qd[i], cfg->q_min[i], cfg->q_max[i], cfg->joint_wall_k,
-                       cfg->joint_wall_d, cfg->joint_wall_tau_max, &joint);
+                       cfg->joint_wall_d, cfg->joint_wall_tau_max, &joint) +
+                  brake(q[i], qd[i], cfg->q_min[i], cfg->q_max[i], cfg->joint_brake_acc,
+                        cfg->joint_brake_d, cfg->joint_wall_tau_max, &fast);
     }
     /* parallelogram coupling c = q3 - q2, generalised force along dc/dq = (0, -1, 1) */
     wc = wall(q[2] - q[1], qd[2] - qd[1], cfg->coupling_min, cfg->coupling_max,
-              cfg->joint_wall_k, cfg->joint_wall_d, cfg->joint_wall_tau_max, &joint);
+              cfg->joint_wall_k, cfg->joint_wall_d, cfg->joint_wall_tau_max, &joint) +
+         brake(q[2] - q[1], qd[2] - qd[1], cfg->coupling_min, cfg->coupling_max,
+               cfg->joint_brake_acc, cfg->joint_brake_d, cfg->joint_wall_tau_max, &fast);
     tau[1] -= wc;
     tau[2] += wc;
     for (i = 0; i < 3; ++i) {
@@ -172,6 +193,9 @@ void ph15_walls(const ph15_params *p, const ph15_model_terms *m, const ph15_real
     }
     if (ws) {
         *flags |= PH15_FLAG_WORKSPACE;
+    }
+    if (fast) {
+        *flags |= PH15_FLAG_SPEED_LIMIT;
     }
 }
 

@@ -89,7 +89,7 @@ static const real_field k_real_fields[] = {
     RF(v_max, 3), RF(jump_margin, 3), RF(dt_nominal, 1), RF(dt_min, 1), RF(dt_max, 1),
     RF(tau_max, 3), RF(dtau_max, 3), RF(q_min, 3), RF(q_max, 3), RF(coupling_min, 1),
     RF(coupling_max, 1), RF(q_plausible_margin, 1), RF(joint_wall_k, 1), RF(joint_wall_d, 1),
-    RF(joint_wall_tau_max, 1), RF(ws_min, 3), RF(ws_max, 3), RF(ws_wall_k, 1),
+    RF(joint_wall_tau_max, 1), RF(joint_brake_acc, 1), RF(joint_brake_d, 1), RF(ws_min, 3), RF(ws_max, 3), RF(ws_wall_k, 1),
     RF(ws_wall_d, 1), RF(ws_wall_f_max, 1), RF(frozen_tau, 1), RF(frozen_time, 1),
     RF(hold_damping, 3),
 };
@@ -156,7 +156,8 @@ static const sign_case k_sign_cases[] = {
     SC(dls_lambda_max, 1, 1), SC(v_max, 3, 1), SC(jump_margin, 3, 0), SC(dt_nominal, 1, 1),
     SC(dt_min, 1, 1), SC(dt_max, 1, 1), SC(qd_filter_cutoff_hz, 1, 1), SC(tau_max, 3, 1),
     SC(dtau_max, 3, 1), SC(q_plausible_margin, 1, 0), SC(joint_wall_k, 1, 0),
-    SC(joint_wall_d, 1, 0), SC(joint_wall_tau_max, 1, 0), SC(ws_wall_k, 1, 0),
+    SC(joint_wall_d, 1, 0), SC(joint_wall_tau_max, 1, 0), SC(joint_brake_acc, 1, 1),
+    SC(joint_brake_d, 1, 0), SC(ws_wall_k, 1, 0),
     SC(ws_wall_d, 1, 0), SC(ws_wall_f_max, 1, 0), SC(frozen_tau, 1, 1), SC(frozen_time, 1, 1),
     SC(hold_damping, 3, 0),
 };

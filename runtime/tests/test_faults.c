@@ -1152,6 +1152,8 @@ static void wall_config(ph15_config *cfg, int wide_coupling) {
         cfg->coupling_min = PH15_R(-5.0);
         cfg->coupling_max = PH15_R(5.0);
     }
+    /* the walls alone: the speed limit near the limits (also row 9) has its own tests */
+    cfg->joint_brake_d = PH15_R(0.0);
 }
 
 /* Drive joint j (side +1: toward q_max, -1: toward q_min; j = 3: the coupling q3 - q2,
@@ -1241,8 +1243,8 @@ static double wall_run(const ph15_config *cfg, int j, int side) {
  * acts only on the joint concerned (coupling: equal and opposite on joints 2 and 3),
  * pushes back while approaching, never pulls outward while retreating, never exceeds
  * joint_wall_tau_max (reached exactly at speed), and JOINT_WALL is flagged exactly while
- * beyond. NOT IMPLEMENTED (so not tested): the libfranka-style position-dependent velocity
- * limit v_max(q) shrinking to 0 at the limit; the runtime bounds only the wall torque. */
+ * beyond. The speed limit near the limits (joint_brake_d = 0 here) is
+ * test_row09_speed_limit. */
 static void test_row09_joint_walls(void **unused) {
     ph15_config cfg;
     int j, side;
@@ -1256,17 +1258,144 @@ static void test_row09_joint_walls(void **unused) {
     }
 }
 
+/* The speed limit's braking torque on one coordinate (the specification of ph15.h:
+ * joint_brake_acc, joint_brake_d), evaluated in double on the test side. */
+static double brake_expected(const ph15_config *cfg, double v, double vd, double lo,
+                             double hi) {
+    const double ahead = vd > 0.0 ? hi - v : v - lo;
+    const double v_allow = sqrt(2.0 * (double)cfg->joint_brake_acc * (ahead > 0.0 ? ahead : 0.0));
+    const double excess = fabs(vd) - v_allow;
+    double f = (double)cfg->joint_brake_d * (excess > 0.0 ? excess : 0.0);
+    f = f < (double)cfg->joint_wall_tau_max ? f : (double)cfg->joint_wall_tau_max;
+    return vd > 0.0 ? -f : f;
+}
+
+/* Claim (row 9, speed limit v_max(q)): inside the joint range, a joint moving toward the
+ * limit ahead at distance d faster than sqrt(2 joint_brake_acc d) gets the braking torque
+ * -sign(qd) min(joint_brake_d (|qd| - sqrt(2 a d)), joint_wall_tau_max) on that joint only
+ * (SPEED_LIMIT flagged exactly then), nothing when slower or moving away; the allowed speed
+ * shrinks to 0 at the limit; for the coupling q3 - q2 the torque acts along (0, -1, 1).
+ * Every joint, both sides, distances 0.3 .. 0.001 rad, speeds 0.2 .. 8 rad/s. */
+static void test_row09_speed_limit(void **unused) {
+    static const double dists[] = {0.3, 0.1, 0.05, 0.01, 0.001};
+    /* none at a boundary sqrt(2 a d) (0.28, 0.89, 2.0, 2.83, 4.9 rad/s): the flag there
+     * depends on the last bit of d in float */
+    static const double speeds[] = {0.2, 0.5, 2.5, 5.0, 8.0};
+    const ph15_real base[3] = {PH15_R(0.2), PH15_R(0.3), PH15_R(0.5)};
+    ph15_config cfg;
+    int j, side, di, vi, dir, i, n_braked = 0, n_free = 0;
+    (void)unused;
+    wall_config(&cfg, 1);
+    cfg.joint_brake_d = PH15_R(0.1);
+    for (j = 0; j < 3; ++j) {
+        for (side = -1; side <= 1; side += 2) {
+            for (di = 0; di < 5; ++di) {
+                for (vi = 0; vi < 5; ++vi) {
+                    for (dir = -1; dir <= 1; dir += 2) {
+                        const double lim = side > 0 ? (double)cfg.q_max[j] : (double)cfg.q_min[j];
+                        const double qj = lim - (double)side * dists[di];
+                        const double vd = (double)dir * speeds[vi];
+                        const double want = brake_expected(&cfg, qj, vd, (double)cfg.q_min[j],
+                                                           (double)cfg.q_max[j]);
+                        ph15_real q[3], w[3];
+                        double tol;
+                        ph15_copy3(base, q);
+                        q[j] = (ph15_real)qj;
+                        assert_int_equal(sim_init(&S, &cfg, q, NULL), PH15_OK);
+                        S.pl.blocked = 1;
+                        S.host_qd = 1;
+                        sim_prepare(&S);
+                        ph15_copy3(q, S.in.q);
+                        S.in.qd[0] = S.in.qd[1] = S.in.qd[2] = PH15_R(0.0);
+                        S.in.qd[j] = (ph15_real)vd;
+                        assert_int_equal(sim_commit(&S), PH15_OK);
+                        for (i = 0; i < 3; ++i) {
+                            w[i] = S.out.tau[i] - S.out.tau_imp[i];
+                        }
+                        tol = 64.0 * T_EPS * (t_max3abs(S.out.tau) + t_max3abs(S.out.tau_imp) + 1.0);
+                        assert_int_equal((S.out.flags & PH15_FLAG_JOINT_WALL) != 0u, 0);
+                        assert_int_equal((S.out.flags & PH15_FLAG_SPEED_LIMIT) != 0u, want != 0.0);
+                        for (i = 0; i < 3; ++i) {
+                            assert_true(fabs((double)w[i] - (i == j ? want : 0.0)) <= tol);
+                        }
+                        assert_true(fabs((double)w[j]) <= (double)cfg.joint_wall_tau_max + tol);
+                        if (want != 0.0) {
+                            ++n_braked;
+                            assert_true(dir == side); /* only toward the limit ahead */
+                        } else {
+                            ++n_free;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    /* the coupling: q3 rising toward coupling_max at 3 rad/s, 0.02 rad before it */
+    {
+        ph15_real q[3], w[3];
+        double want_c, want_3, tol;
+        wall_config(&cfg, 0);
+        cfg.joint_brake_d = PH15_R(0.1);
+        ph15_copy3(base, q);
+        q[2] = (ph15_real)((double)base[1] + (double)cfg.coupling_max - 0.02);
+        want_c = brake_expected(&cfg, (double)(q[2] - q[1]), 3.0, (double)cfg.coupling_min,
+                                (double)cfg.coupling_max);
+        want_3 = brake_expected(&cfg, (double)q[2], 3.0, (double)cfg.q_min[2],
+                                (double)cfg.q_max[2]);
+        assert_int_equal(sim_init(&S, &cfg, q, NULL), PH15_OK);
+        S.pl.blocked = 1;
+        S.host_qd = 1;
+        sim_prepare(&S);
+        ph15_copy3(q, S.in.q);
+        S.in.qd[0] = S.in.qd[1] = PH15_R(0.0);
+        S.in.qd[2] = PH15_R(3.0);
+        assert_int_equal(sim_commit(&S), PH15_OK);
+        for (i = 0; i < 3; ++i) {
+            w[i] = S.out.tau[i] - S.out.tau_imp[i];
+        }
+        tol = 64.0 * T_EPS * (t_max3abs(S.out.tau) + t_max3abs(S.out.tau_imp) + 1.0);
+        assert_true(want_c < 0.0);
+        assert_true(fabs((double)w[0]) <= tol);
+        assert_true(fabs((double)w[1] + want_c) <= tol);
+        assert_true(fabs((double)w[2] - (want_c + want_3)) <= tol);
+        assert_true((S.out.flags & PH15_FLAG_SPEED_LIMIT) != 0u);
+    }
+    assert_true(n_braked > 20 && n_free > 20);
+    print_message("row 9: speed limit: %d braked and %d free cases, each as specified\n",
+                  n_braked, n_free);
+}
+
+/* One closed-loop approach of the turret at 2 rad/s toward q_max under gravity
+ * compensation alone; returns the largest penetration, *v_cross the speed when it crosses
+ * the limit. */
+static double limit_approach(const ph15_config *cfg_in, double *v_cross);
+
 /* Claim (row 9, closed loop, default limits): the turret flying into its limit at 2 rad/s
- * under gravity compensation alone is stopped by the wall (rate-limited, bounded) before
- * the plausibility margin, pushed back inside, with every sample accepted and the torque
- * within tau_max and dtau_max dt. */
+ * under gravity compensation alone is slowed by the speed limit and stopped by the wall
+ * (rate-limited, bounded) before the plausibility margin, pushed back inside, with every
+ * sample accepted and the torque within tau_max and dtau_max dt; without the speed limit
+ * (joint_brake_d = 0) it crosses the limit faster and penetrates deeper. */
 static void test_row09_joint_limit_closed_loop(void **unused) {
     ph15_config cfg;
+    double pen, pen_off, v_cross, v_cross_off;
+    (void)unused;
+    ph15_config_default(&cfg);
+    pen = limit_approach(&cfg, &v_cross);
+    cfg.joint_brake_d = PH15_R(0.0);
+    pen_off = limit_approach(&cfg, &v_cross_off);
+    assert_true(v_cross < 0.8 * v_cross_off);
+    assert_true(pen < 0.8 * pen_off);
+    print_message("row 9: turret at 2 rad/s: crosses q_max at %.3f rad/s and penetrates %.4f rad "
+                  "(without the speed limit %.3f rad/s, %.4f rad; margin %.2f)\n",
+                  v_cross, pen, v_cross_off, pen_off, (double)cfg.q_plausible_margin);
+}
+
+static double limit_approach(const ph15_config *cfg_in, double *v_cross) {
+    ph15_config cfg = *cfg_in;
     const ph15_real q0[3] = {PH15_R(1.45), PH15_R(0.3), PH15_R(0.5)};
     double pen = 0.0;
     int k, reversed = 0, i;
-    (void)unused;
-    ph15_config_default(&cfg);
+    *v_cross = 0.0;
     cfg.law = PH15_LAW_V3;
     set_diag3(cfg.K, PH15_R(0.0));
     set_diag3(cfg.D, PH15_R(0.0));
@@ -1285,6 +1414,9 @@ static void test_row09_joint_limit_closed_loop(void **unused) {
         if (S.in.q[0] > cfg.q_max[0]) {
             assert_true((S.out.flags & PH15_FLAG_JOINT_WALL) != 0u);
         }
+        if (over > 0.0 && pen == 0.0) {
+            *v_cross = (double)S.pl.qd[0];
+        }
         pen = over > pen ? over : pen;
         if (pen > 0.0 && S.pl.qd[0] < PH15_R(0.0)) {
             reversed = 1;
@@ -1292,8 +1424,7 @@ static void test_row09_joint_limit_closed_loop(void **unused) {
     }
     assert_true(pen > 0.0 && pen < (double)cfg.q_plausible_margin);
     assert_true(reversed);
-    print_message("row 9: turret at 2 rad/s penetrates %.4f rad beyond q_max before the wall "
-                  "turns it (margin %.2f)\n", pen, (double)cfg.q_plausible_margin);
+    return pen;
 }
 
 /* --- row 10: blocked arm -------------------------------------------------------- */
@@ -1746,6 +1877,7 @@ int main(void) {
         cmocka_unit_test(test_row08_singular_static),
         cmocka_unit_test(test_row08_singular_sweep),
         cmocka_unit_test(test_row09_joint_walls),
+        cmocka_unit_test(test_row09_speed_limit),
         cmocka_unit_test(test_row09_joint_limit_closed_loop),
         cmocka_unit_test(test_row10_blocked_arm),
         cmocka_unit_test(test_row10_blocked_still_encoder),

@@ -142,6 +142,8 @@ typedef enum ph15_cause {
 #define PH15_FLAG_BLENDING 0x0080u     /**< NDOB compensation is being blended (switch) */
 #define PH15_FLAG_SAMPLE_GAP 0x0100u   /**< sample ids skipped since the last used one */
 #define PH15_FLAG_QD_FILTERED 0x0200u  /**< velocity from the built-in filtered difference */
+#define PH15_FLAG_SPEED_LIMIT 0x0400u  /**< a joint approaches its limit faster than it can
+                                            stop: braking torque acts (reliability.md row 9) */
 
 /* ---------------------------------------------------------------------------------- */
 /* Configuration                                                                       */
@@ -207,6 +209,12 @@ typedef struct ph15_config {
     ph15_real joint_wall_k;      /**< joint-limit wall stiffness [N m/rad] */
     ph15_real joint_wall_d;      /**< joint-limit wall damping [N m s/rad] */
     ph15_real joint_wall_tau_max; /**< bound on each wall torque [N m] */
+    /* speed limit near the joint limits (reliability.md (b) row 9, libfranka-style
+     * v_max(q)): the speed toward the limit ahead, at distance d, may not exceed
+     * sqrt(2 joint_brake_acc d); beyond it a braking torque joint_brake_d (|qd| - v_allow)
+     * (at most joint_wall_tau_max) acts against the motion, on the joints and on q3 - q2 */
+    ph15_real joint_brake_acc;   /**< [rad/s^2] deceleration the speed limit assumes (> 0) */
+    ph15_real joint_brake_d;     /**< [N m s/rad] braking gain on the excess speed */
     ph15_real ws_min[3];         /**< workspace box of the tip [m] */
     ph15_real ws_max[3];
     ph15_real ws_wall_k;         /**< workspace wall stiffness [N/m] */

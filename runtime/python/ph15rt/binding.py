@@ -164,6 +164,7 @@ class Flag(enum.IntFlag):
     BLENDING = 0x0080
     SAMPLE_GAP = 0x0100
     QD_FILTERED = 0x0200
+    SPEED_LIMIT = 0x0400
 
 
 #: C enum type -> (Python mirror, prefix of its C constants); used by the header test.
@@ -232,6 +233,8 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("joint_wall_k", R, None),
         ("joint_wall_d", R, None),
         ("joint_wall_tau_max", R, None),
+        ("joint_brake_acc", R, None),
+        ("joint_brake_d", R, None),
         ("ws_min", R, "3"),
         ("ws_max", R, "3"),
         ("ws_wall_k", R, None),
