@@ -19,6 +19,7 @@
 #define PH15_FABS fabsf
 #define PH15_EXPM1 expm1f
 #define PH15_FMOD fmodf
+#define PH15_COPYSIGN copysignf
 #define PH15_GEN_LUMP ph15_genf_lump_eval
 #define PH15_GEN_DYNAMICS ph15_genf_dynamics_eval
 #else
@@ -29,6 +30,7 @@
 #define PH15_FABS fabs
 #define PH15_EXPM1 expm1
 #define PH15_FMOD fmod
+#define PH15_COPYSIGN copysign
 #define PH15_GEN_LUMP ph15_gen_lump_eval
 #define PH15_GEN_DYNAMICS ph15_gen_dynamics_eval
 #endif

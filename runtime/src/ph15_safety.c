@@ -99,7 +99,8 @@ static int usable(const ph15_params *p, const ph15_state *s, const ph15_input *i
     int i;
     for (i = 0; i < 3; ++i) {
         ok &= (in->q[i] >= cfg->q_min[i] - m) & (in->q[i] <= cfg->q_max[i] + m) &
-              (PH15_FABS(in->q[i] - s->q_prev[i]) <= cfg->v_max[i] * dt_total + cfg->jump_margin[i]);
+              (PH15_FABS(in->q[i] - s->q_prev[i]) <=
+               cfg->v_max[i] * dt_total + cfg->jump_margin[i]);
     }
     if (cfg->use_host_qd && in->qd_valid) {
         for (i = 0; i < 3; ++i) {
@@ -126,20 +127,21 @@ int32_t ph15_check_input(const ph15_params *p, const ph15_state *s, const ph15_i
 
 /* Upper and lower walls of one coordinate: a spring-damper that only pushes back into the
  * allowed range, bounded by fmax. pen = lo - v (> 0 below the range) or hi - v (< 0 above
- * it), else 0; the force k pen - d vd is clamped to [0, fmax] below the range, to [-fmax, 0]
- * above it and to 0 inside (so the damping never pulls a coordinate out of its range).
- * Branch-free min/max form (maxsd/minsd, vmaxnm-free selects on Cortex-M): the cost does
- * not depend on whether a wall is touched. Inputs are finite here (validated q, finite
- * model; the step's numeric check covers x). */
-static ph15_real wall(ph15_real v, ph15_real vd, ph15_real lo, ph15_real hi, ph15_real k,
-                      ph15_real d, ph15_real fmax, int *active) {
+ * it), else 0; the force g = clamp(k pen - d vd, -fmax, fmax) acts only if it has the sign
+ * of pen (the damping never pulls a coordinate out of its range; inside, pen = 0 and the
+ * force is 0). This equals clamp(k pen - d vd, 0, fmax) below the range and
+ * clamp(., -fmax, 0) above it, with one select instead of two. Branch-free min/max form:
+ * the cost does not depend on whether a wall is touched. *depth accumulates the
+ * penetration (> 0: some wall of the group acts). Inputs are finite here (validated q,
+ * finite model; the step's numeric check covers x). */
+static inline ph15_real wall(ph15_real v, ph15_real vd, ph15_real lo, ph15_real hi,
+                             ph15_real k, ph15_real d, ph15_real fmax, ph15_real *depth) {
     const ph15_real under = ph15_max(lo - v, PH15_R(0.0));
     const ph15_real over = ph15_max(v - hi, PH15_R(0.0));
     const ph15_real pen = under - over;
-    const ph15_real f_lo = under > PH15_R(0.0) ? fmax : PH15_R(0.0);
-    const ph15_real f_hi = over > PH15_R(0.0) ? -fmax : PH15_R(0.0);
-    *active |= pen != PH15_R(0.0);
-    return ph15_min(ph15_max(k * pen - d * vd, f_hi), f_lo);
+    const ph15_real g = ph15_min(ph15_max(k * pen - d * vd, -fmax), fmax);
+    *depth += under + over;
+    return g * pen > PH15_R(0.0) ? g : PH15_R(0.0);
 }
 
 /* Speed limit near a coordinate's limits (reliability.md (b) row 9; libfranka limits the
@@ -147,37 +149,39 @@ static ph15_real wall(ph15_real v, ph15_real vd, ph15_real lo, ph15_real hi, ph1
  * distance d, the coordinate can still stop with deceleration a if |vd| <= sqrt(2 a d);
  * any excess is braked by gain * excess, bounded by fmax, against the motion. Beyond the
  * limit d is 0, so every outward motion is braked (the wall pushes back in as well). One
- * sqrt per coordinate on every cycle: the cost does not depend on the state. */
-static ph15_real brake(ph15_real v, ph15_real vd, ph15_real lo, ph15_real hi, ph15_real a,
-                       ph15_real gain, ph15_real fmax, int *active) {
+ * sqrt per coordinate on every cycle: the cost does not depend on the state. *excess_sum
+ * accumulates the excess (> 0: braking acts). */
+static inline ph15_real brake(ph15_real v, ph15_real vd, ph15_real lo, ph15_real hi,
+                              ph15_real a, ph15_real gain, ph15_real fmax,
+                              ph15_real *excess_sum) {
     const ph15_real ahead = vd > PH15_R(0.0) ? hi - v : v - lo;
     const ph15_real v_allow = PH15_SQRT(PH15_R(2.0) * a * ph15_max(ahead, PH15_R(0.0)));
-    const ph15_real excess = PH15_FABS(vd) - v_allow;
-    const ph15_real f = ph15_min(gain * ph15_max(excess, PH15_R(0.0)), fmax);
-    *active |= excess > PH15_R(0.0);
-    return vd > PH15_R(0.0) ? -f : f;
+    const ph15_real excess = ph15_max(PH15_FABS(vd) - v_allow, PH15_R(0.0));
+    *excess_sum += excess;
+    /* against the motion; f >= 0, and f = 0 when vd = 0 (excess = 0) */
+    return PH15_COPYSIGN(ph15_min(gain * excess, fmax), -vd);
 }
 
 void ph15_walls(const ph15_params *p, const ph15_model_terms *m, const ph15_real q[3],
                 const ph15_real qd[3], const ph15_real xd[3], ph15_real tau[3],
                 uint32_t *flags) {
     const ph15_config *cfg = &p->cfg;
-    int joint = 0;
-    int ws = 0;
-    int fast = 0;
+    const ph15_real jk = cfg->joint_wall_k, jd = cfg->joint_wall_d;
+    const ph15_real jmax = cfg->joint_wall_tau_max;
+    const ph15_real ba = cfg->joint_brake_acc, bd = cfg->joint_brake_d;
+    ph15_real joint = PH15_R(0.0), ws = PH15_R(0.0), fast = PH15_R(0.0);
     ph15_real F[3], tw[3], wc;
     int i;
     for (i = 0; i < 3; ++i) {
-        tau[i] += wall(q[i], qd[i], cfg->q_min[i], cfg->q_max[i], cfg->joint_wall_k,
-                       cfg->joint_wall_d, cfg->joint_wall_tau_max, &joint) +
-                  brake(q[i], qd[i], cfg->q_min[i], cfg->q_max[i], cfg->joint_brake_acc,
-                        cfg->joint_brake_d, cfg->joint_wall_tau_max, &fast);
+        tau[i] += wall(q[i], qd[i], cfg->q_min[i], cfg->q_max[i], jk, jd, jmax, &joint) +
+                  brake(q[i], qd[i], cfg->q_min[i], cfg->q_max[i], ba, bd, jmax, &fast);
     }
     /* parallelogram coupling c = q3 - q2, generalised force along dc/dq = (0, -1, 1) */
-    wc = wall(q[2] - q[1], qd[2] - qd[1], cfg->coupling_min, cfg->coupling_max,
-              cfg->joint_wall_k, cfg->joint_wall_d, cfg->joint_wall_tau_max, &joint) +
-         brake(q[2] - q[1], qd[2] - qd[1], cfg->coupling_min, cfg->coupling_max,
-               cfg->joint_brake_acc, cfg->joint_brake_d, cfg->joint_wall_tau_max, &fast);
+    {
+        const ph15_real c = q[2] - q[1], cd = qd[2] - qd[1];
+        wc = wall(c, cd, cfg->coupling_min, cfg->coupling_max, jk, jd, jmax, &joint) +
+             brake(c, cd, cfg->coupling_min, cfg->coupling_max, ba, bd, jmax, &fast);
+    }
     tau[1] -= wc;
     tau[2] += wc;
     for (i = 0; i < 3; ++i) {
@@ -188,15 +192,9 @@ void ph15_walls(const ph15_params *p, const ph15_model_terms *m, const ph15_real
     for (i = 0; i < 3; ++i) {
         tau[i] += tw[i];
     }
-    if (joint) {
-        *flags |= PH15_FLAG_JOINT_WALL;
-    }
-    if (ws) {
-        *flags |= PH15_FLAG_WORKSPACE;
-    }
-    if (fast) {
-        *flags |= PH15_FLAG_SPEED_LIMIT;
-    }
+    *flags |= (joint > PH15_R(0.0) ? PH15_FLAG_JOINT_WALL : 0u) |
+              (ws > PH15_R(0.0) ? PH15_FLAG_WORKSPACE : 0u) |
+              (fast > PH15_R(0.0) ? PH15_FLAG_SPEED_LIMIT : 0u);
 }
 
 void ph15_limit_torque(const ph15_params *p, const ph15_real tau_prev[3], ph15_real dt,

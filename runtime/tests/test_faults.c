@@ -1312,7 +1312,8 @@ static void test_row09_speed_limit(void **unused) {
                         for (i = 0; i < 3; ++i) {
                             w[i] = S.out.tau[i] - S.out.tau_imp[i];
                         }
-                        tol = 64.0 * T_EPS * (t_max3abs(S.out.tau) + t_max3abs(S.out.tau_imp) + 1.0);
+                        tol = 64.0 * T_EPS *
+                              (t_max3abs(S.out.tau) + t_max3abs(S.out.tau_imp) + 1.0);
                         assert_int_equal((S.out.flags & PH15_FLAG_JOINT_WALL) != 0u, 0);
                         assert_int_equal((S.out.flags & PH15_FLAG_SPEED_LIMIT) != 0u, want != 0.0);
                         for (i = 0; i < 3; ++i) {
