@@ -154,6 +154,7 @@ CONFIG_FIELDS: Final[dict[str, tuple[str, int]]] = {
     "frozen_tau": ("real", 0),
     "frozen_time": ("real", 0),
     "fault_reaction": ("int", 0),
+    "ref_fault_reaction": ("int", 0),
     "hold_damping": ("real", 3),
 }
 
@@ -459,7 +460,7 @@ def _parse_overrides(ctx: _Ctx, table: Any) -> dict[str, Any]:
         kind, n = CONFIG_FIELDS[name]
         if name == "ndob_discretization":
             out[name] = _enum(DISCRETIZATIONS, "discretization")(ctx, name, v)
-        elif name == "fault_reaction":
+        elif name in ("fault_reaction", "ref_fault_reaction"):
             out[name] = _enum(FAULT_REACTIONS, "fault reaction")(ctx, name, v)
         elif kind == "int":
             out[name] = _integer(-(2**31), 2**31 - 1)(ctx, name, v)

@@ -1083,7 +1083,7 @@ int main(int argc, char **argv) {
                 msg("cycle %" PRIu64 ": %s %d: fault not sticky (status %d, cause %d)\n", k,
                     "fault", 0, (int)st, (int)out.fault);
             }
-            if (ctl.params.cfg.fault_reaction == PH15_REACT_RAMP) {
+            if (ph15_fault_reaction_of(&ctl.params.cfg, fault_cause) == PH15_REACT_RAMP) {
                 for (i = 0; i < 3; ++i) {
                     if (fabs((double)out.tau[i]) > fabs((double)prev_out.tau[i]) ||
                         (double)out.tau[i] * (double)prev_out.tau[i] < 0.0) {

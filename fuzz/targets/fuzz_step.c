@@ -7,7 +7,8 @@
  *   h1  law = V1 + h1 % 3          h2  ndob_mode = h2 % 4      h3  reference = h3 % 3
  *   h4  bit 0 HOLD reaction, 1 use_host_qd, 2 gravity_off, 3 Euler observer,
  *       4 reference smoothing (20 ms), 5 blend_time 0, 6 all max_*_cycles 0
- *   h5  bit 0 parameter set (cavusoglu2002 / mahi_cad); h6..h7 seed of a +-30 % perturbation
+ *   h5  bit 0 parameter set (cavusoglu2002 / mahi_cad), bit 7 ref_fault_reaction RAMP (else
+ *       HOLD); h6..h7 seed of a +-30 % perturbation
  *       of p_model (0: none)
  *   h8..h9 K = k I, k in [0, 500] N/m       h10..h11 D = d I, d in [0, 30] N s/m
  *   h12..h17 reset q (3 x 16 bits) in the device joint box
@@ -52,6 +53,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         cfg.max_dt_cycles = 0;
     }
     h5 = fz_u8(&r);
+    cfg.ref_fault_reaction = (h5 & 128) ? PH15_REACT_RAMP : PH15_REACT_HOLD;
     seed = fz_u16(&r);
     {
         uint64_t s = seed;

@@ -117,6 +117,7 @@ void ph15_config_default(ph15_config *cfg) {
     cfg->frozen_tau = PH15_R(0.1);
     cfg->frozen_time = PH15_R(0.1);
     cfg->fault_reaction = PH15_REACT_RAMP;
+    cfg->ref_fault_reaction = PH15_REACT_HOLD;
     set3(cfg->hold_damping, PH15_R(0.05), PH15_R(0.05), PH15_R(0.05));
 }
 
@@ -365,6 +366,8 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     positive_n(c, "frozen_tau", &cfg->frozen_tau, 1);
     positive_n(c, "frozen_time", &cfg->frozen_time, 1);
     enum_in(c, "fault_reaction", cfg->fault_reaction, PH15_REACT_RAMP, PH15_REACT_HOLD);
+    enum_in(c, "ref_fault_reaction", cfg->ref_fault_reaction, PH15_REACT_RAMP,
+            PH15_REACT_HOLD);
     nonneg_n(c, "hold_damping", cfg->hold_damping, 3);
 
     /* derived constants (the same checks as ph15_init, so validate == init) */

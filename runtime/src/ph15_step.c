@@ -21,6 +21,20 @@ static void latch(ph15_state *s, int32_t cause) {
     }
 }
 
+static int is_reference_cause(int32_t cause) {
+    return cause == PH15_CAUSE_REF_NONFINITE || cause == PH15_CAUSE_REF_RANGE;
+}
+
+int32_t ph15_fault_reaction_of(const ph15_config *cfg, int32_t cause) {
+    if (cfg == NULL) {
+        return -1;
+    }
+    if (cause == PH15_CAUSE_DEVICE) {
+        return PH15_REACT_RAMP; /* the device may not execute a hold correctly */
+    }
+    return is_reference_cause(cause) ? cfg->ref_fault_reaction : cfg->fault_reaction;
+}
+
 static void fill_common(const ph15_state *s, ph15_output *out) {
     out->ndob_mode = s->mode_active;
     out->fault = s->fault;
@@ -67,8 +81,7 @@ PH15_NOINLINE static ph15_status fault_reaction(const ph15_params *p, ph15_state
      * the previous call, so the rate limit gets only this sample's interval (fuzz/RESULTS.md
      * finding F1: crediting dt_pending there too counted held time twice) */
     const ph15_real dt = dt_in + s->dt_pending;
-    /* a device error always ramps to zero: the device may not execute a hold correctly */
-    const int hold = cfg->fault_reaction == PH15_REACT_HOLD && s->fault != PH15_CAUSE_DEVICE;
+    const int hold = ph15_fault_reaction_of(cfg, s->fault) == PH15_REACT_HOLD;
     ph15_real target[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
     ph15_real qd[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
     ph15_real tau[3];
@@ -128,8 +141,8 @@ PH15_NOINLINE static ph15_status fault_reaction(const ph15_params *p, ph15_state
  * faulting cycle: status PH15_FAULTED, the cause, the torque actually output), then freeze
  * the record so it keeps the PH15_RECORD_LEN cycles that led to the fault. */
 static ph15_status latched_reaction(const ph15_params *p, ph15_state *s, const ph15_input *in,
-                                    ph15_output *out) {
-    const ph15_status st = fault_reaction(p, s, in, 0, out);
+                                    int valid, ph15_output *out) {
+    const ph15_status st = fault_reaction(p, s, in, valid, out);
     s->record_frozen = 1;
     return st;
 }
@@ -154,7 +167,8 @@ static ph15_status reject(const ph15_params *p, ph15_state *s, const ph15_input 
     *run += 1;
     if (*run > limit) {
         latch(s, cause);
-        return latched_reaction(p, s, in, out);
+        /* a reference fault leaves the state usable: q, qd and dt passed their checks */
+        return latched_reaction(p, s, in, is_reference_cause(cause), out);
     }
     /* the held torque keeps acting: its time joins the next accepted interval */
     if (ph15_finite(in->dt) && in->dt > PH15_R(0.0) && in->dt <= cfg->dt_max) {
@@ -286,7 +300,11 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
                              ph15_output *out) {
     int32_t cause = ph15_check_input(p, s, in);
     if (s->fault != PH15_CAUSE_NONE) {
-        return fault_reaction(p, s, in, cause == PH15_CAUSE_NONE, out);
+        /* the reaction may use this sample's state (velocity for the HOLD damping, gravity
+         * at q) when the state passed its checks: every check but the reference ones
+         * (which come last in ph15_check_input's order) */
+        return fault_reaction(p, s, in, cause == PH15_CAUSE_NONE || is_reference_cause(cause),
+                              out);
     }
     if (cause == PH15_CAUSE_NONE) {
         cause = run_cycle(p, s, in, out);
@@ -298,7 +316,7 @@ static ph15_status step_impl(const ph15_params *p, ph15_state *s, const ph15_inp
         return reject(p, s, in, cause, out);
     }
     latch(s, cause);
-    return latched_reaction(p, s, in, out);
+    return latched_reaction(p, s, in, 0, out);
 }
 
 ph15_status ph15_step_pure(const ph15_params *params, const ph15_state *s_in,

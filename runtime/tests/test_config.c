@@ -310,6 +310,7 @@ static void test_enums_and_counters(void **unused) {
         {offsetof(ph15_config, ndob_mode), "ndob_mode", {-1, 4, INT32_MIN}},
         {offsetof(ph15_config, use_host_qd), "use_host_qd", {-1, 2, 7}},
         {offsetof(ph15_config, fault_reaction), "fault_reaction", {-1, 2, INT32_MAX}},
+        {offsetof(ph15_config, ref_fault_reaction), "ref_fault_reaction", {-1, 2, INT32_MIN}},
         {offsetof(ph15_config, max_invalid_cycles), "max_invalid_cycles", {-1, 1001, INT32_MIN}},
         {offsetof(ph15_config, max_stale_cycles), "max_stale_cycles", {-1, 1001, INT32_MAX}},
         {offsetof(ph15_config, max_dt_cycles), "max_dt_cycles", {-1, 1001, INT32_MIN}},

@@ -216,7 +216,13 @@ static void check_reaction(sim *s, int tgt, int j, ph15_real v, int cycles) {
         ph15_copy3(s->out.tau, prev);
         sim_prepare(s);
         inject(&s->in, tgt, j, v);
-        valid = ph15_check_input(&s->c.params, &s->c.state, &s->in) == PH15_CAUSE_NONE;
+        {
+            /* the reaction uses the sample's state when the state passed its checks: every
+             * check but the reference ones (ph15_step.c) */
+            const int32_t c_in = ph15_check_input(&s->c.params, &s->c.state, &s->in);
+            valid = c_in == PH15_CAUSE_NONE || c_in == PH15_CAUSE_REF_NONFINITE ||
+                    c_in == PH15_CAUSE_REF_RANGE;
+        }
         /* the fault path limits the rate over this sample's own interval: its dt when
          * valid or at least plausible (finite, > 0, <= dt_max), else the nominal period
          * (fuzz finding F1: held time is not credited twice) */
@@ -232,7 +238,7 @@ static void check_reaction(sim *s, int tgt, int j, ph15_real v, int cycles) {
         assert_true(t_within_limits(cfg, s->out.tau));
         assert_false(t_at_a_limit(cfg, s->out.tau));
         assert_true(t_rate_ok(cfg, prev, s->out.tau, dt_eff));
-        if (cfg->fault_reaction == PH15_REACT_RAMP) {
+        if (ph15_fault_reaction_of(cfg, cause) == PH15_REACT_RAMP) {
             for (i = 0; i < 3; ++i) {
                 assert_true(t_abs(s->out.tau[i]) <= t_abs(prev[i]));
                 assert_true((double)s->out.tau[i] * (double)prev[i] >= 0.0);
@@ -450,9 +456,11 @@ static void test_row02_host_qd(void **unused) {
 
 /* Claim (row 2): the desired motion of PH15_REF_INPUT (x_d, xd_d, xdd_d, each element) is
  * checked: NaN/Inf -> ref_nonfinite; +-1e308 or just beyond ref_pos/vel/acc_limit ->
- * ref_range; single -> R-REJECT (held bit for bit), two -> FAULTED with the configured
- * reaction (RAMP here; HOLD in test_hold_reaction). Setpoint/gain faults on the
- * configuration side are rejected by ph15_init (test_config.c). */
+ * ref_range; single -> R-REJECT (held bit for bit), two -> FAULTED with the reaction of
+ * reference faults, ref_fault_reaction: HOLD by default (row 2: setpoint faults -> R-HOLD,
+ * the arm holds gravity of the measured state with damping although fault_reaction is
+ * RAMP), RAMP when so configured. Setpoint/gain faults on the configuration side are
+ * rejected by ph15_init (test_config.c). */
 static void test_row02_reference(void **unused) {
     const ph15_config *cfg = cfg_of(&g_warm);
     int t, j, b;
@@ -475,6 +483,24 @@ static void test_row02_reference(void **unused) {
                 assert_int_equal(persistent(&g_warm, t, j, bad[b].v, bad[b].cause, 5), 2);
             }
         }
+    }
+    /* the persistent runs above held the arm (check_reaction: gravity of the measured state
+     * minus damping, rate limited) although fault_reaction is RAMP: reference faults use
+     * ref_fault_reaction, HOLD by default (row 2: setpoint faults -> R-HOLD; the state is
+     * valid). Configured to RAMP, they ramp. */
+    assert_int_equal(cfg->fault_reaction, PH15_REACT_RAMP);
+    assert_int_equal(ph15_fault_reaction_of(cfg, PH15_CAUSE_REF_NONFINITE), PH15_REACT_HOLD);
+    assert_int_equal(ph15_fault_reaction_of(cfg, PH15_CAUSE_REF_RANGE), PH15_REACT_HOLD);
+    assert_int_equal(ph15_fault_reaction_of(cfg, PH15_CAUSE_Q_NONFINITE), PH15_REACT_RAMP);
+    assert_int_equal(ph15_fault_reaction_of(NULL, PH15_CAUSE_REF_RANGE), -1);
+    {
+        static sim warm_ramp;
+        warm_ramp = g_warm;
+        warm_ramp.c.params.cfg.ref_fault_reaction = PH15_REACT_RAMP;
+        assert_int_equal(persistent(&warm_ramp, TGT_XD, 1, t_qnan(), PH15_CAUSE_REF_NONFINITE, 5),
+                         2);
+        assert_int_equal(ph15_fault_reaction_of(cfg_of(&S), PH15_CAUSE_REF_NONFINITE),
+                         PH15_REACT_RAMP);
     }
 }
 

@@ -225,7 +225,12 @@ typedef struct ph15_config {
     int32_t max_dt_cycles;       /**< consecutive dt rejections tolerated */
     ph15_real frozen_tau;        /**< [N m] law torque beyond gravity + compensation above which a frozen q is a fault */
     ph15_real frozen_time;       /**< [s] how long q may stay bit-identical under that torque */
-    int32_t fault_reaction;      /**< ph15_fault_reaction */
+    int32_t fault_reaction;      /**< ph15_fault_reaction of state faults (q, qd, dt, ids,
+                                      frozen encoder, numeric); default RAMP */
+    int32_t ref_fault_reaction;  /**< ph15_fault_reaction of reference faults (ref_nonfinite,
+                                      ref_range); default HOLD: the state is valid, so the arm
+                                      and the scope are held rather than dropped
+                                      (reliability.md (b) row 2: setpoint faults -> R-HOLD) */
     ph15_real hold_damping[3];   /**< [N m s/rad] joint damping of PH15_REACT_HOLD */
 } ph15_config;
 
@@ -418,6 +423,11 @@ ph15_status ph15_set_mode_pure(const ph15_params *params, ph15_state *s, int32_t
 
 /** Copy the fault record, oldest first, into out (up to max entries); returns the count. */
 int32_t ph15_record_copy(const ph15_state *s, ph15_record *out, int32_t max);
+
+/** The reaction (ph15_fault_reaction) a fault with this cause runs under cfg: a device
+ *  error always ramps; reference causes use ref_fault_reaction; every other cause
+ *  fault_reaction. -1 if cfg is NULL. */
+int32_t ph15_fault_reaction_of(const ph15_config *cfg, int32_t cause);
 
 /** Names for logs ("q_nonfinite", "PH15_REJECTED", ...). Never NULL. */
 const char *ph15_cause_name(int32_t cause);

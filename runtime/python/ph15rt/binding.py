@@ -246,6 +246,7 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("frozen_tau", R, None),
         ("frozen_time", R, None),
         ("fault_reaction", I32, None),
+        ("ref_fault_reaction", I32, None),
         ("hold_damping", R, "3"),
     ),
     "ph15_config_error": (
@@ -525,6 +526,7 @@ def _declare(cdll: ctypes.CDLL, t: Types) -> None:
         "ph15_reset_pure": (c_int, [P(t.Params), real_p, u32, P(t.State)]),
         "ph15_set_mode_pure": (c_int, [P(t.Params), P(t.State), i32]),
         "ph15_record_copy": (i32, [P(t.State), P(t.Record), i32]),
+        "ph15_fault_reaction_of": (i32, [P(t.Config), i32]),
         "ph15_cause_name": (ctypes.c_char_p, [i32]),
         "ph15_status_name": (ctypes.c_char_p, [i32]),
     }
