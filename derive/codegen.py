@@ -6,8 +6,11 @@ then applies a small, documented post-processing pass (``_postprocess``) because
 
 1. leaves ``iw``, ``w`` and ``mem`` unused (``-Wextra`` warnings): ``(void)`` casts added;
 2. in float mode keeps double literals and calls ``sin``/``cos``: literals get an ``f``
-   suffix and the calls become ``sinf``/``cosf``, so the float build is clean under
-   ``-Wdouble-promotion`` and never leaves single precision;
+   suffix, so the float build is clean under ``-Wdouble-promotion`` and never leaves single
+   precision, and the sin/cos pair of each angle becomes one call of the file's own
+   ``ph15_genf_sincos`` (derive/trigf.py: Cody-Waite / Payne-Hanek reduction, fdlibm
+   kernels), so the float model links no libm trigonometry (newlib's sinf/cosf carry a
+   480 B-stack large-argument path on the Cortex-M4F);
 3. names the scalar types ``casadi_real``/``casadi_int`` behind ``#ifndef`` guards, so a
    double and a float model could not share a translation unit: they are renamed
    ``ph15_gen_real``/``ph15_genf_real`` (typedefs) and ``int``;
@@ -32,7 +35,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from derive import layout
+from derive import layout, trigf
 from derive import lumped as lm
 from derive.model_code import CodeGraphs, code_graphs, with_p
 
@@ -47,6 +50,7 @@ INPUT_FILES: tuple[str, ...] = (
     "derive/model_code.py",
     "derive/model_sympy.py",
     "derive/params.py",
+    "derive/trigf.py",
     "params/phantom_premium_1_5a.toml",
 )
 
@@ -203,6 +207,12 @@ def _postprocess(text: str, variant: Variant, title: str, is_header: bool) -> st
         body = _FLOAT_LITERAL.sub(r"\1f", body)
         body = re.sub(r"\b(sin|cos|sqrt|fabs)\(", r"\1f(", body)
         text = text[:code_start] + body
+        if not is_header:
+            text = trigf.merge_sincos(text)
+            real = f"{variant.prefix}_real"
+            helper = f"static {real} casadi_sq({real} x) {{ return x*x;}}\n"
+            assert helper in text
+            text = text.replace(helper, helper + trigf.C_SOURCE, 1)
     return text
 
 
@@ -272,8 +282,9 @@ def _emit_variant(variant: Variant, tmp: Path) -> dict[str, str]:
     tail = '#ifdef __cplusplus\n} /* extern "C" */\n#endif\n'
     assert h_text.endswith(tail)
     h_text = h_text[: -len(tail)] + "\n" + decls + "\n" + tail + f"\n#endif /* {guard} */\n"
+    std = "#include <stdint.h>\n" if variant.real == "float" else ""  # ph15_genf_sincos
     c_text = c_text.replace(
-        "#include <math.h>\n", f'#include <math.h>\n\n#include "{variant.prefix}.h"\n', 1
+        "#include <math.h>\n", f'#include <math.h>\n{std}\n#include "{variant.prefix}.h"\n', 1
     )
     assert c_text.endswith(tail)
     c_text = c_text[: -len(tail)] + "\n/* Plain-array wrappers. */\n" + defs + "\n" + tail

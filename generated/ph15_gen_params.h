@@ -4,13 +4,14 @@
  * GENERATED - DO NOT EDIT. Regenerate with `make derive`; `make verify` checks it.
  * Generator: derive/codegen.py with casadi 3.8.2, sympy 1.14.0 (pinned in pyproject.toml).
  * Inputs (sha256):
- *   derive/codegen.py  1f0520770d3be5d9
+ *   derive/codegen.py  0cc1df14182ee46e
  *   derive/layout.py  8a5bc1ab0a95e2ea
  *   derive/lumped.py  b4da2d7173ed226b
  *   derive/mechanism.py  8b98058697ec7828
  *   derive/model_code.py  7294158537e2b390
  *   derive/model_sympy.py  1cccec171d6fa845
  *   derive/params.py  e1e0686c6f090df0
+ *   derive/trigf.py  3ad988e2716bbcec
  *   params/phantom_premium_1_5a.toml  1544530ff5ed46ee
  *
  * License: MIT (see LICENSE). The kernels are emitted by CasADi's code generator,

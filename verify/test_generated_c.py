@@ -17,9 +17,10 @@ float, 2^-53 double), every value carries a bound E on |computed - exact|:
 input x: u|x| for float (double inputs rounded to float), 0 for double; constant c: 0 if
 representable else u|c|; a +- b: Ea + Eb + u(|a +- b| + Ea + Eb); a*b: |a|Eb + |b|Ea +
 EaEb + u(|a| + Ea)(|b| + Eb); a^2 likewise; 2a: 2Ea; -a: Ea; sin/cos: Ea (Lipschitz 1)
-+ 1 ulp <= 2u(|result| + Ea) for the libm call (glibc sin/cos/sincos and their float
-forms are below 1 ulp: Zimmermann 2021, "Accuracy of mathematical functions", and checked
-here on every argument used). |.| are bounds on exact magnitudes (computed value + E).
++ 1 ulp <= 2u(|result| + Ea) for the call (double: glibc sin/cos/sincos, below 1 ulp:
+Zimmermann 2021, "Accuracy of mathematical functions"; float: the model's own
+ph15_genf_sincos, below 0.87 ulp for every float, verify/test_trigf.py; both checked here on
+every argument used). |.| are bounds on exact magnitudes (computed value + E).
 The C kernels evaluate exactly this instruction list (CasADi emits one C statement per
 instruction; -std=c99 disables FP contraction), so the bound is rigorous to first order in
 u, and every measured entry error must lie below it. It is what the float build's error
@@ -45,7 +46,7 @@ import sympy as sp
 
 from derive import cmodel, codegen, layout
 from derive import model_sympy as ms
-from verify import support
+from verify import support, trigf_tools
 
 GENERATED = cmodel.GENERATED
 QUANTITIES = ("x", "J", "Jdot", "M", "S", "g")
@@ -318,43 +319,42 @@ def _libm() -> ctypes.CDLL:
     return ctypes.CDLL(name)
 
 
-def test_libm_accuracy_on_used_arguments(proof) -> None:
-    """The libm calls the kernels make (sin, cos, sincos and float forms) are within 1 ulp
-    on every joint angle used above, as the error bound assumes."""
+def test_trig_accuracy_on_used_arguments(tmp_path, proof) -> None:
+    """The sin/cos the kernels call are within 1 ulp on every joint angle used above, as
+    the error bound assumes: libm sin, cos and sincos for the double build, the float
+    model's own ph15_genf_sincos (derive/trigf.py) for the float build."""
     lib = _libm()
-    worst = {}
     args = np.concatenate([_states(s).q.ravel() for s in support.SET_NAMES])
-    for real, ctype, np_t in (
-        ("double", ctypes.c_double, np.float64),
-        ("float", ctypes.c_float, np.float32),
-    ):
-        suffix = "f" if real == "float" else ""
-        sin, cos = getattr(lib, "sin" + suffix), getattr(lib, "cos" + suffix)
-        sincos = getattr(lib, "sincos" + suffix)
-        for fn in (sin, cos):
-            fn.argtypes, fn.restype = [ctype], ctype
-        sincos.argtypes = [ctype, ctypes.POINTER(ctype), ctypes.POINTER(ctype)]
-        sincos.restype = None
+    sin, cos = lib.sin, lib.cos
+    for fn in (sin, cos):
+        fn.argtypes, fn.restype = [ctypes.c_double], ctypes.c_double
+    sincos = lib.sincos
+    sincos.argtypes = [ctypes.c_double, *[ctypes.POINTER(ctypes.c_double)] * 2]
+    sincos.restype = None
+    sincosf = trigf_tools.sincosf_library(tmp_path).ph15_test_sincosf
+    worst = {}
+    for real, np_t in (("double", np.float64), ("float", np.float32)):
+        ctype = ctypes.c_double if real == "double" else ctypes.c_float
         s_out, c_out = ctype(), ctype()
         w = 0.0
         for x in args.astype(np_t):
             xf = float(x)
-            sincos(xf, ctypes.byref(s_out), ctypes.byref(c_out))
+            if real == "double":
+                sincos(xf, ctypes.byref(s_out), ctypes.byref(c_out))
+                got = [sin(xf), cos(xf), s_out.value, c_out.value]
+            else:
+                sincosf(xf, ctypes.byref(s_out), ctypes.byref(c_out))
+                got = [s_out.value, c_out.value]
             with mpmath.workdps(30):
                 exact_s, exact_c = mpmath.sin(xf), mpmath.cos(xf)
-                for got, exact in (
-                    (sin(xf), exact_s),
-                    (cos(xf), exact_c),
-                    (s_out.value, exact_s),
-                    (c_out.value, exact_c),
-                ):
+                for g, exact in zip(got, [exact_s, exact_c] * 2, strict=False):
                     ulp = float(np.spacing(np_t(abs(float(exact)))))
-                    w = max(w, float(abs(mpmath.mpf(got) - exact)) / ulp)
+                    w = max(w, float(abs(mpmath.mpf(g) - exact)) / ulp)
         worst[real] = w
         assert w <= 1.0, (real, w)
     proof.record(
-        f"{args.size} arguments: max error double {worst['double']:.3f} ulp, "
-        f"float {worst['float']:.3f} ulp"
+        f"{args.size} arguments: max error double (libm) {worst['double']:.3f} ulp, "
+        f"float (ph15_genf_sincos) {worst['float']:.3f} ulp"
     )
 
 
@@ -496,7 +496,7 @@ def _nm(obj: Path) -> list[tuple[str, str]]:
 def test_no_mutable_statics_and_float_stays_float(compiled, proof) -> None:
     """No kernel has mutable static or global data (no .data/.bss symbols; every `static`
     is a function or `static const`); the float file has no double literal and no
-    double libm call, and its object links only sinf/cosf/sincosf."""
+    double libm call, and its object links nothing (its sin/cos are its own)."""
     if shutil.which("nm") is None:
         pytest.skip("nm not available")
     tmp = compiled["_dir"]
@@ -512,8 +512,7 @@ def test_no_mutable_statics_and_float_stays_float(compiled, proof) -> None:
         mutable = [(t, s) for t, s in rows if t in "bBdDgGsSCvV"]
         assert not mutable, f"{src}: writable data {mutable}"
         undefined = {s for t, s in rows if t == "U"}
-        libm = {"sin", "cos", "sincos"}
-        allowed = {n + "f" for n in libm} if "genf" in src else libm
+        allowed = set() if "genf" in src else {"sin", "cos", "sincos"}
         assert undefined <= allowed, f"{src} links {undefined - allowed}"
         records.append(f"{src}: external calls {sorted(undefined)}, no .data/.bss symbols")
     body = (GENERATED / "ph15_genf.c").read_text()

@@ -305,12 +305,13 @@ C_KEYWORDS = {"if", "return", "sizeof", "for", "while", "switch"}
 
 @pytest.mark.parametrize("variant", codegen.VARIANTS, ids=lambda v: v.prefix)
 def test_generated_c_has_no_partial_functions(variant: codegen.Variant, proof) -> None:
-    """The generated C kernels contain no division and call no function but sin, cos and
-    casadi_sq (x*x): nothing in them can divide by zero or leave a domain at any pose."""
+    """The generated C kernels contain no division and call no function but sin, cos (the
+    float model: its own ph15_genf_sincos, total on every float) and casadi_sq (x*x):
+    nothing in them can divide by zero or leave a domain at any pose."""
     text = (GENERATED / f"{variant.prefix}.c").read_text()
     kernels = _kernels(text)
     assert sorted(kernels) == sorted(f"{variant.prefix}_{s.name}" for s in codegen.FUNCTIONS)
-    allowed = {"casadi_sq"} | ({"sinf", "cosf"} if variant.real == "float" else {"sin", "cos"})
+    allowed = {"casadi_sq"} | ({"ph15_genf_sincos"} if variant.real == "float" else {"sin", "cos"})
     counts = []
     for name, body in kernels.items():
         code = _strip_comments(body)
