@@ -11,7 +11,7 @@
  *   derive/model_code.py  7294158537e2b390
  *   derive/model_sympy.py  1cccec171d6fa845
  *   derive/params.py  e1e0686c6f090df0
- *   derive/trigf.py  3ad988e2716bbcec
+ *   derive/trigf.py  d3fa489f2a0e915f
  *   params/phantom_premium_1_5a.toml  1544530ff5ed46ee
  *
  * License: MIT (see LICENSE). The kernels are emitted by CasADi's code generator,
@@ -116,9 +116,21 @@ static uint32_t ph15_genf_reduce_large(uint32_t ix, float y[2]) {
   uint32_t w0 = ph15_genf_2opi[k];
   uint32_t w1 = ph15_genf_2opi[k + 1u];
   uint32_t w2 = ph15_genf_2opi[k + 2u];
-  uint64_t p1, p2, mid, a, d, mag, q;
-  uint32_t hi, n, neg, nz, hb;
-  float yh, yl, scale;
+  uint64_t p1;
+  uint64_t p2;
+  uint64_t mid;
+  uint64_t a;
+  uint64_t d;
+  uint64_t mag;
+  uint64_t q;
+  uint32_t hi;
+  uint32_t n;
+  uint32_t neg;
+  uint32_t nz;
+  uint32_t hb;
+  float yh;
+  float yl;
+  float scale;
   if (sh != 0u) {
     w0 = (w0 << sh) | (w1 >> (32u - sh));
     w1 = (w1 << sh) | (w2 >> (32u - sh));
@@ -173,11 +185,13 @@ static float ph15_genf_kcos(float x, float y) {
   const float z = x * x;
   const float r = z * (4.1666667908e-02f + z * (-1.3888889225e-03f + z * (2.4801587642e-05f
                   + z * (-2.7557314297e-07f + z * (2.0875723372e-09f + z * -1.1359647598e-11f)))));
-  float qx, out;
+  float out;
   if (ix < 0x3e99999au) {
     out = 1.0f - (0.5f * z - (z * r - x * y));
   } else {
-    qx = (ix > 0x3f480000u) ? 0.28125f : ph15_genf_from_bits((ix - 0x01000000u) & 0xfffffff8u);
+    /* |x|/4 (0.28125 above 0.78125), rounded down to a multiple of 2^-24 */
+    const float qx = (ix > 0x3f480000u) ? 0.28125f
+                                        : ph15_genf_from_bits((ix - 0x01000000u) & 0xfffffff8u);
     out = (1.0f - qx) - ((0.5f * z - qx) - (z * r - x * y));
   }
   return out;
@@ -187,7 +201,9 @@ static float ph15_genf_kcos(float x, float y) {
 static ph15_genf_sc ph15_genf_sincos(float x) {
   const uint32_t ix = ph15_genf_bits(x) & 0x7fffffffu;
   ph15_genf_sc out;
-  float y[2], s, c;
+  float y[2];
+  float s;
+  float c;
   uint32_t n;
   if (ix < 0x39800000u) {
     out.s = x;
@@ -198,14 +214,16 @@ static ph15_genf_sc ph15_genf_sincos(float x) {
   } else {
     if (ix < 0x42000000u) {
       /* Cody-Waite: x - n (pio2_1 + pio2_2 + pio2_2t), first two products exact */
-      const float fn = (float)(int32_t)(x * 6.3661980629e-01f + ((x < 0.0f) ? -0.5f : 0.5f));
+      const float xn = x * 6.3661980629e-01f + ((x < 0.0f) ? -0.5f : 0.5f);
+      const int32_t ni = (int32_t)xn; /* |xn| < 21: round(x 2/pi), halves away from 0 */
+      const float fn = (float)ni;
       const float r1 = x - fn * 1.5707855225e+00f;
       const float p2 = fn * 1.0804273188e-05f;
       const float h = r1 - p2;
       const float t = ((r1 - h) - p2) - fn * 6.0770999344e-11f;
       y[0] = h + t;
       y[1] = (h - y[0]) + t;
-      n = (uint32_t)(int32_t)fn & 3u;
+      n = (uint32_t)ni & 3u;
     } else {
       n = ph15_genf_reduce_large(ix, y);
       if (x < 0.0f) {
