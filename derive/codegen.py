@@ -271,6 +271,21 @@ def _emit_variant(variant: Variant, tmp: Path) -> dict[str, str]:
     c_text = _postprocess(c_text, variant, title, is_header=False)
     h_text = _postprocess(h_text, variant, title, is_header=True)
     decls, defs = _typed_wrappers(variant, functions)
+    if variant.real == "float":
+        # the model's own sin/cos, public so that the float runtime's reference generator
+        # (eq. 12's circle) needs no libm trig either (firmware stack budget)
+        decls += (
+            "\n/** sin x and cos x of the float model's own trigonometry (derive/trigf.py):"
+            " below\n *  0.87 ulp for every finite float; NaN for NaN and +-Inf. No libm. */\n"
+            f"void {variant.prefix}_sincos_eval(float x, float *sin_x, float *cos_x);\n"
+        )
+        defs += (
+            f"\nvoid {variant.prefix}_sincos_eval(float x, float *sin_x, float *cos_x) {{\n"
+            f"  const {variant.prefix}_sc r = {variant.prefix}_sincos(x);\n"
+            "  *sin_x = r.s;\n"
+            "  *cos_x = r.c;\n"
+            "}\n"
+        )
     guard = f"{variant.macro}_H"
     # guard + include the parameter layout; wrappers declared before the extern "C" close
     h_text = h_text.replace(

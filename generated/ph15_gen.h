@@ -4,7 +4,7 @@
  * GENERATED - DO NOT EDIT. Regenerate with `make derive`; `make verify` checks it.
  * Generator: derive/codegen.py with casadi 3.8.2, sympy 1.14.0 (pinned in pyproject.toml).
  * Inputs (sha256):
- *   derive/codegen.py  0cc1df14182ee46e
+ *   derive/codegen.py  4f8f3d70735969da
  *   derive/layout.py  8a5bc1ab0a95e2ea
  *   derive/lumped.py  b4da2d7173ed226b
  *   derive/mechanism.py  8b98058697ec7828

@@ -4,7 +4,7 @@
  * GENERATED - DO NOT EDIT. Regenerate with `make derive`; `make verify` checks it.
  * Generator: derive/codegen.py with casadi 3.8.2, sympy 1.14.0 (pinned in pyproject.toml).
  * Inputs (sha256):
- *   derive/codegen.py  0cc1df14182ee46e
+ *   derive/codegen.py  4f8f3d70735969da
  *   derive/layout.py  8a5bc1ab0a95e2ea
  *   derive/lumped.py  b4da2d7173ed226b
  *   derive/mechanism.py  8b98058697ec7828
@@ -2803,6 +2803,12 @@ int ph15_genf_gravity_eval(const ph15_genf_real q[3], const ph15_genf_real p[49]
   arg[1] = p;
   res[0] = g;
   return ph15_genf_gravity(arg, res, iw, w, 0);
+}
+
+void ph15_genf_sincos_eval(float x, float *sin_x, float *cos_x) {
+  const ph15_genf_sc r = ph15_genf_sincos(x);
+  *sin_x = r.s;
+  *cos_x = r.c;
 }
 
 #ifdef __cplusplus

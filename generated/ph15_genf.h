@@ -4,7 +4,7 @@
  * GENERATED - DO NOT EDIT. Regenerate with `make derive`; `make verify` checks it.
  * Generator: derive/codegen.py with casadi 3.8.2, sympy 1.14.0 (pinned in pyproject.toml).
  * Inputs (sha256):
- *   derive/codegen.py  0cc1df14182ee46e
+ *   derive/codegen.py  4f8f3d70735969da
  *   derive/layout.py  8a5bc1ab0a95e2ea
  *   derive/lumped.py  b4da2d7173ed226b
  *   derive/mechanism.py  8b98058697ec7828
@@ -269,6 +269,10 @@ int ph15_genf_coriolis_eval(const ph15_genf_real q[3], const ph15_genf_real qd[3
  *  out g[3]: gravity torque dU/dq [N m] (NULL: not computed)
  *  Returns 0. Reentrant; uses only the stack (no heap, no statics). */
 int ph15_genf_gravity_eval(const ph15_genf_real q[3], const ph15_genf_real p[49], ph15_genf_real g[3]);
+
+/** sin x and cos x of the float model's own trigonometry (derive/trigf.py): below
+ *  0.87 ulp for every finite float; NaN for NaN and +-Inf. No libm. */
+void ph15_genf_sincos_eval(float x, float *sin_x, float *cos_x);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -22,6 +22,10 @@
 #define PH15_COPYSIGN copysignf
 #define PH15_GEN_LUMP ph15_genf_lump_eval
 #define PH15_GEN_DYNAMICS ph15_genf_dynamics_eval
+/* the float model's own sin/cos (generated/ph15_genf.h): no libm trig in the float build,
+ * whose newlib sinf/cosf would put their large-argument reduction (a 416 B frame) on the
+ * step's stack */
+#define PH15_SINCOS ph15_genf_sincos_eval
 #else
 #include "ph15_gen.h"
 #define PH15_SIN sin
@@ -33,6 +37,11 @@
 #define PH15_COPYSIGN copysign
 #define PH15_GEN_LUMP ph15_gen_lump_eval
 #define PH15_GEN_DYNAMICS ph15_gen_dynamics_eval
+static inline void ph15_libm_sincos(double x, double *s, double *c) {
+    *s = sin(x);
+    *c = cos(x);
+}
+#define PH15_SINCOS ph15_libm_sincos
 #endif
 
 /* Keeps a function out of its caller so that sibling paths (the accepted cycle, the fault

@@ -16,12 +16,13 @@ void ph15_reference_eval(const ph15_params *p, ph15_state *s, const ph15_input *
     if (cfg->reference == PH15_REF_CIRCLE) {
         /* eq. 12: x = R sin(w t), y = R cos(w t) + R, z = 0, w = 2 pi / t1 */
         /* the phase is taken modulo the period (fmod is exact), so the sin/cos argument
-         * stays in [0, 2 pi) however long the run: no large-argument reduction in libm */
+         * stays in [0, 2 pi) however long the run: no large-argument reduction. Float
+         * build: the model's own sincos (PH15_SINCOS), no libm trig at all. */
         const ph15_real R = cfg->circle_radius;
         const ph15_real w = PH15_TWO_PI / cfg->circle_period;
         const ph15_real phase = w * PH15_FMOD(t, cfg->circle_period);
-        const ph15_real sn = PH15_SIN(phase);
-        const ph15_real cs = PH15_COS(phase);
+        ph15_real sn, cs;
+        PH15_SINCOS(phase, &sn, &cs);
         x_d[0] = R * sn;
         x_d[1] = R * cs + R;
         x_d[2] = PH15_R(0.0);
