@@ -30,17 +30,21 @@ sys.path.insert(0, str(FW))
 
 import size_report  # noqa: E402
 
-TOOLS = Namespace(nm="arm-none-eabi-nm", size="arm-none-eabi-size",
-                  objdump="arm-none-eabi-objdump")
-HAVE_GCC = shutil.which("arm-none-eabi-gcc") is not None and Path(
-    "/usr/lib/arm-none-eabi/newlib").is_dir()  # libnewlib-arm-none-eabi
+TOOLS = Namespace(nm="arm-none-eabi-nm", size="arm-none-eabi-size", objdump="arm-none-eabi-objdump")
+HAVE_GCC = (
+    shutil.which("arm-none-eabi-gcc") is not None and Path("/usr/lib/arm-none-eabi/newlib").is_dir()
+)  # libnewlib-arm-none-eabi
 HAVE_QEMU = shutil.which("qemu-system-arm") is not None
 needs_gcc = pytest.mark.skipif(
-    not HAVE_GCC, reason="ARM toolchain not installed (apt-get install gcc-arm-none-eabi "
-    "libnewlib-arm-none-eabi)")
+    not HAVE_GCC,
+    reason="ARM toolchain not installed (apt-get install gcc-arm-none-eabi "
+    "libnewlib-arm-none-eabi)",
+)
 needs_qemu = pytest.mark.skipif(
-    not (HAVE_GCC and HAVE_QEMU), reason="ARM toolchain or QEMU not installed (apt-get "
-    "install gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)")
+    not (HAVE_GCC and HAVE_QEMU),
+    reason="ARM toolchain or QEMU not installed (apt-get "
+    "install gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)",
+)
 BUDGETS = tomllib.loads((FW / "budgets.toml").read_text())
 
 
@@ -52,8 +56,9 @@ def _make(*targets: str) -> float:
         args.append(f"HOST_LIB_DIR={env['PH15RT_LIB_DIR']}")
     t0 = time.monotonic()
     p = subprocess.run(args, capture_output=True, text=True, env=env, check=False)
-    assert p.returncode == 0, f"make {' '.join(targets)} failed:\n{p.stdout[-3000:]}\n" \
-                              f"{p.stderr[-3000:]}"
+    assert p.returncode == 0, (
+        f"make {' '.join(targets)} failed:\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}"
+    )
     return time.monotonic() - t0
 
 
@@ -95,10 +100,12 @@ def test_builds_link_and_call_graph_is_complete(name, proof):
     assert not t.problems, t.problems
     img = {k: sum(r[k] for r in t.linked_cat.values()) for k in ("text", "data", "bss")}
     model, rt, stack, nfun = _step_figures(t)
-    proof.record(f"{name}: image .text {img['text']} B, .data {img['data']} B, .bss "
-                 f"{img['bss']} B; ph15_step reaches {nfun} functions: model {model} B + "
-                 f"runtime {rt} B .text; worst static stack of ph15_step {stack} B "
-                 f"(build of both targets {seconds:.1f} s)")
+    proof.record(
+        f"{name}: image .text {img['text']} B, .data {img['data']} B, .bss "
+        f"{img['bss']} B; ph15_step reaches {nfun} functions: model {model} B + "
+        f"runtime {rt} B .text; worst static stack of ph15_step {stack} B "
+        f"(build of both targets {seconds:.1f} s)"
+    )
 
 
 @needs_gcc
@@ -108,13 +115,14 @@ def test_float_build_has_no_double_arithmetic(proof):
     only (-Wdouble-promotion also holds at compile time)."""
     t = target("m4f")
     pats = BUDGETS["m4f"]["forbidden_symbols"]
-    hits = sorted(s for s in t.symbols for p in pats if re.fullmatch(
-        p.replace("*", ".*"), s))
+    hits = sorted(s for s in t.symbols for p in pats if re.fullmatch(p.replace("*", ".*"), s))
     assert not hits, hits
-    libm = sorted({size_report.member_name(m) for m, _, _ in t.pulled
-                   if size_report.category(m) == "libm"})
-    proof.record(f"m4f: none of {len(pats)} forbidden patterns linked; libm members: "
-                 f"{', '.join(libm)}")
+    libm = sorted(
+        {size_report.member_name(m) for m, _, _ in t.pulled if size_report.category(m) == "libm"}
+    )
+    proof.record(
+        f"m4f: none of {len(pats)} forbidden patterns linked; libm members: {', '.join(libm)}"
+    )
 
 
 @needs_gcc
@@ -135,8 +143,10 @@ def test_libc_subset(name, proof):
             via_libm.append(f"{size_report.member_name(m)} ({sym})")
     assert set(direct) <= allowed, direct
     data = t.linked_cat.get("libc", {}).get("data", 0)
-    proof.record(f"{name}: libc used directly: {', '.join(sorted(direct))}; pulled by libm: "
-                 f"{', '.join(via_libm) or 'nothing'} ({data} B of libc .data in the image)")
+    proof.record(
+        f"{name}: libc used directly: {', '.join(sorted(direct))}; pulled by libm: "
+        f"{', '.join(via_libm) or 'nothing'} ({data} B of libc .data in the image)"
+    )
 
 
 @needs_gcc
@@ -147,15 +157,18 @@ def test_budget_check_enforces_the_issue_targets(proof, tmp_path):
     met today (see the proof report line and the issue note); `make firmware` fails for it."""
     built()
     cmd = [sys.executable, str(FW / "size_report.py"), "--out", str(OUT), "--budgets"]
-    p = subprocess.run([*cmd, str(FW / "budgets.toml"), "m4f", "m7"],
-                       capture_output=True, text=True, check=False)
+    p = subprocess.run(
+        [*cmd, str(FW / "budgets.toml"), "m4f", "m7"], capture_output=True, text=True, check=False
+    )
     model, rt, stack, _ = _step_figures(target("m4f"))
     b = BUDGETS["m4f"]
     over = model + rt > b["text_step"] or stack > b["stack_step"]
-    proof.record(f"m4f: model + step .text {model + rt} B (budget {b['text_step']}): "
-                 f"{'NOT MET' if model + rt > b['text_step'] else 'met'}; worst static stack "
-                 f"of ph15_step {stack} B (budget {b['stack_step']}): "
-                 f"{'NOT MET' if stack > b['stack_step'] else 'met'}")
+    proof.record(
+        f"m4f: model + step .text {model + rt} B (budget {b['text_step']}): "
+        f"{'NOT MET' if model + rt > b['text_step'] else 'met'}; worst static stack "
+        f"of ph15_step {stack} B (budget {b['stack_step']}): "
+        f"{'NOT MET' if stack > b['stack_step'] else 'met'}"
+    )
     assert (p.returncode != 0) == over, p.stdout[-2000:]
     if over:
         assert "FIRMWARE BUDGET CHECK FAILED:" in p.stdout
@@ -164,8 +177,12 @@ def test_budget_check_enforces_the_issue_targets(proof, tmp_path):
     relaxed = text.replace(f"text_step = {b['text_step']}", f"text_step = {model + rt}")
     relaxed = relaxed.replace(f"stack_step = {b['stack_step']}", f"stack_step = {stack}")
     (tmp_path / "budgets.toml").write_text(relaxed)
-    p2 = subprocess.run([*cmd, str(tmp_path / "budgets.toml"), "m4f", "m7"],
-                        capture_output=True, text=True, check=False)
+    p2 = subprocess.run(
+        [*cmd, str(tmp_path / "budgets.toml"), "m4f", "m7"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert p2.returncode == 0, p2.stdout[-2000:]
 
 
@@ -179,8 +196,12 @@ def test_qemu_float_build_matches_host_double(proof):
     qemu_images()
     import compare_qemu
 
-    c = compare_qemu.compare(OUT / "qemu" / "replay_m4f.elf", OUT / "qemu" / "recorded.npz",
-                             "qemu-system-arm", float(BUDGETS["qemu"]["timeout_s"]))
+    c = compare_qemu.compare(
+        OUT / "qemu" / "replay_m4f.elf",
+        OUT / "qemu" / "recorded.npz",
+        "qemu-system-arm",
+        float(BUDGETS["qemu"]["timeout_s"]),
+    )
     proof.record(compare_qemu.summary(c))
     assert c.determinism_ok
     assert not c.status_mismatch, c.status_mismatch
@@ -195,11 +216,14 @@ def test_static_stack_bound_covers_qemu_measurement(proof):
     qemu_images()
     import compare_qemu
 
-    run = compare_qemu.run_qemu("qemu-system-arm", OUT / "qemu" / "replay_m4f.elf",
-                                float(BUDGETS["qemu"]["timeout_s"]))
+    run = compare_qemu.run_qemu(
+        "qemu-system-arm", OUT / "qemu" / "replay_m4f.elf", float(BUDGETS["qemu"]["timeout_s"])
+    )
     static, chain = target("m4f").stack("ph15_step")
-    proof.record(f"m4f ph15_step: measured {run.stack} B under QEMU, static bound {static} B "
-                 f"(deepest chain ends in {chain[-1]})")
+    proof.record(
+        f"m4f ph15_step: measured {run.stack} B under QEMU, static bound {static} B "
+        f"(deepest chain ends in {chain[-1]})"
+    )
     assert 0 < run.stack <= static
 
 
@@ -215,15 +239,33 @@ def test_baremetal_isr_example_runs(proof):
     # host time, so the run is deterministic and host effects (QEMU translating the step's
     # code on its first call took > 1 ms of host time) do not show up as overruns. QEMU is
     # not cycle-accurate: the ISR length in SysTick counts it prints is no timing figure.
-    p = subprocess.run(["qemu-system-arm", *compare_qemu.QEMU_ARGS, "-icount", "shift=5",
-                        "-kernel",
-                        str(OUT / "qemu" / "baremetal_isr_qemu.elf")], capture_output=True,
-                       text=True, timeout=60, check=False)
+    # sleep=off: while the core idles in WFI the virtual clock jumps to the next timer
+    # deadline instead of following host time (with sleep=on a busy host showed up as one
+    # overrun in about 25 runs of `make test` on two loaded cores).
+    p = subprocess.run(
+        [
+            "qemu-system-arm",
+            *compare_qemu.QEMU_ARGS,
+            "-icount",
+            "shift=5,sleep=off",
+            "-kernel",
+            str(OUT / "qemu" / "baremetal_isr_qemu.elf"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
     text = p.stdout + p.stderr
-    proof.record(f"{text.strip().splitlines()[0] if text.strip() else '(no output)'} "
-                 f"({time.monotonic() - t0:.2f} s)")
+    proof.record(
+        f"{text.strip().splitlines()[0] if text.strip() else '(no output)'} "
+        f"({time.monotonic() - t0:.2f} s)"
+    )
     assert p.returncode == 0 and "BAREMETAL OK" in text, text
-    m = re.search(r"ticks (\d+) status (\S+) faults (\d+) overruns (\d+) max_isr_counts "
-                  r"(\d+)", text)
+    m = re.search(
+        r"ticks (\d+) status (\S+) faults (\d+) overruns (\d+) max_isr_counts "
+        r"(\d+)",
+        text,
+    )
     assert m and int(m.group(1)) >= 200 and m.group(2) == "PH15_OK"
     assert int(m.group(3)) == 0 and int(m.group(4)) == 0
