@@ -387,26 +387,21 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     return c->ok ? PH15_OK : PH15_ERR_CONFIG;
 }
 
-ph15_status ph15_init(ph15_controller *c, const ph15_config *cfg, ph15_config_error *err) {
+/* The derivation behind ph15_init, on a bare ph15_params (ph15_internal.h). The mailbox of
+ * ph15_update.c derives into its own slot with it, so a published set is bit for bit what
+ * ph15_init would have made of the same config (reliability.md (b) row 21). */
+ph15_status ph15_params_derive(ph15_params *p, const ph15_config *cfg, ph15_config_error *err) {
     ph15_status st;
     int i;
-    if (c == NULL) {
-        if (err != NULL) {
-            err->field = "controller";
-            err->reason = "NULL";
-        }
-        return PH15_ERR_NULL;
-    }
-    c->params.magic = 0u;
-    c->state.magic = 0u;
+    p->magic = 0u;
     st = ph15_config_validate(cfg, err);
     if (st != PH15_OK) {
         return st;
     }
-    c->params.cfg = *cfg;
-    (void)PH15_GEN_LUMP(cfg->p_model, c->params.pi_model);
+    p->cfg = *cfg;
+    (void)PH15_GEN_LUMP(cfg->p_model, p->pi_model);
     for (i = 0; i < PH15_NPI; ++i) {
-        if (!ph15_finite(c->params.pi_model[i])) {
+        if (!ph15_finite(p->pi_model[i])) {
             if (err != NULL) {
                 err->field = "p_model";
                 err->reason = "lumped parameters overflow (values too large)";
@@ -415,8 +410,8 @@ ph15_status ph15_init(ph15_controller *c, const ph15_config *cfg, ph15_config_er
         }
     }
     for (i = 0; i < 3; ++i) {
-        c->params.ndob_L[i] = cfg->ndob_Y[i] / cfg->ndob_Mhat[i];
-        if (!ph15_finite(c->params.ndob_L[i])) {
+        p->ndob_L[i] = cfg->ndob_Y[i] / cfg->ndob_Mhat[i];
+        if (!ph15_finite(p->ndob_L[i])) {
             if (err != NULL) {
                 err->field = "ndob_Y";
                 err->reason = "L = Y / Mhat overflows";
@@ -424,7 +419,19 @@ ph15_status ph15_init(ph15_controller *c, const ph15_config *cfg, ph15_config_er
             return PH15_ERR_CONFIG;
         }
     }
-    c->params.qd_filter_tau = PH15_R(1.0) / (PH15_R(6.283185307179586) * cfg->qd_filter_cutoff_hz);
-    c->params.magic = PH15_PARAMS_MAGIC;
+    p->qd_filter_tau = PH15_R(1.0) / (PH15_R(6.283185307179586) * cfg->qd_filter_cutoff_hz);
+    p->magic = PH15_PARAMS_MAGIC;
     return PH15_OK;
+}
+
+ph15_status ph15_init(ph15_controller *c, const ph15_config *cfg, ph15_config_error *err) {
+    if (c == NULL) {
+        if (err != NULL) {
+            err->field = "controller";
+            err->reason = "NULL";
+        }
+        return PH15_ERR_NULL;
+    }
+    c->state.magic = 0u; /* ph15_reset is required after every init */
+    return ph15_params_derive(&c->params, cfg, err);
 }

@@ -80,6 +80,10 @@ static inline ph15_real ph15_det3(const ph15_real A[9]) {
 
 /* --- modules --------------------------------------------------------------------- */
 
+/** Validate cfg and derive the constants into p (what ph15_init does to c->params). On
+ *  failure p->magic is 0 and err names the field, exactly as ph15_init. */
+ph15_status ph15_params_derive(ph15_params *p, const ph15_config *cfg, ph15_config_error *err);
+
 /** Model terms at one state (controller's estimate parameters). Row-major matrices. */
 typedef struct ph15_model_terms {
     ph15_real x[3], J[9], Jdot[9], M[9], S[9], g[3];
