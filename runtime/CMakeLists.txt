@@ -18,7 +18,7 @@ set(CMAKE_C_FLAGS_RELEASE "-O2")  # no -ffast-math anywhere: NaN checks must sur
 set(PH15_GENERATED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../generated" CACHE PATH "generated model")
 set(PH15_RUNTIME_SOURCES
   src/ph15_config.c src/ph15_info.c src/ph15_laws.c src/ph15_ndob.c
-  src/ph15_reference.c src/ph15_safety.c src/ph15_step.c)
+  src/ph15_reference.c src/ph15_safety.c src/ph15_step.c src/ph15_update.c)
 # hand-written code: the project's strict set; generated code: the set issue #2 requires
 set(PH15_STRICT -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow -Werror)
 set(PH15_GEN_FLAGS -Wall -Wextra -Wpedantic -Wdouble-promotion -Werror)
@@ -138,6 +138,7 @@ if(PH15_INSTALL)
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(FILES
     "${CMAKE_CURRENT_SOURCE_DIR}/include/ph15/ph15.h"
+    "${CMAKE_CURRENT_SOURCE_DIR}/include/ph15/ph15_update.h"
     "${PH15_GENERATED_DIR}/ph15_gen_params.h"
     "${PH15_GENERATED_DIR}/ph15_gen.h"
     "${PH15_GENERATED_DIR}/ph15_genf.h"

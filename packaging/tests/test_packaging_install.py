@@ -118,7 +118,8 @@ def test_installed_tree_is_exactly_the_c_package(installed: Install, proof) -> N
     files = sorted(f.relative_to(p).as_posix() for f in p.rglob("*")
                    if f.is_file() or f.is_symlink())
     expected = sorted([
-        "include/ph15/ph15.h", "include/ph15/ph15_gen_params.h", "include/ph15/ph15_gen.h",
+        "include/ph15/ph15.h", "include/ph15/ph15_update.h",
+        "include/ph15/ph15_gen_params.h", "include/ph15/ph15_gen.h",
         "include/ph15/ph15_genf.h", "share/doc/ph15/LICENSE",
         *(f"{libdir}/{n}" for n in ("libph15.a", "libph15f.a", "pkgconfig/ph15.pc",
                                     "pkgconfig/ph15f.pc", "cmake/ph15/ph15Config.cmake",
@@ -136,6 +137,7 @@ def test_installed_tree_is_exactly_the_c_package(installed: Install, proof) -> N
         assert (lib / f"{name}.so.{abi}").resolve().is_file()
     # headers are the sources, byte for byte
     for rel, src in (("ph15.h", REPO / "runtime/include/ph15/ph15.h"),
+                     ("ph15_update.h", REPO / "runtime/include/ph15/ph15_update.h"),
                      ("ph15_gen_params.h", REPO / "generated/ph15_gen_params.h"),
                      ("ph15_gen.h", REPO / "generated/ph15_gen.h"),
                      ("ph15_genf.h", REPO / "generated/ph15_genf.h")):
