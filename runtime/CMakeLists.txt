@@ -73,6 +73,27 @@ if(PH15_BUILD_TESTS)
       add_test(NAME ${exe} COMMAND ${exe})
     endforeach()
   endforeach()
+
+  # reliability.md (b) row 21: a writer thread publishing parameter sets against the stepping
+  # RT loop (tests/stress_update.c), natively in both precisions and under ThreadSanitizer
+  # (clang, every runtime source instrumented; tests/run_tsan_stress.sh skips with a message,
+  # exit 77, when clang or its TSan runtime is missing)
+  find_package(Threads REQUIRED)
+  foreach(variant ph15 ph15f)
+    add_executable(stress_update_${variant} tests/stress_update.c)
+    target_compile_options(stress_update_${variant} PRIVATE ${PH15_STRICT})
+    target_link_libraries(stress_update_${variant} PRIVATE ${variant} Threads::Threads)
+    add_test(NAME stress_update_${variant} COMMAND stress_update_${variant})
+  endforeach()
+  find_program(PH15_CLANG NAMES clang clang-18 clang-17 clang-16 clang-15 clang-14)
+  if(NOT PH15_CLANG)
+    set(PH15_CLANG "")
+  endif()
+  add_test(NAME stress_update_tsan
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/tests/run_tsan_stress.sh" "${PH15_CLANG}"
+            "${CMAKE_CURRENT_SOURCE_DIR}" "${PH15_GENERATED_DIR}"
+            "${CMAKE_CURRENT_BINARY_DIR}/tsan")
+  set_tests_properties(stress_update_tsan PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 # The README's servo-loop example: built and run as a test so the README cannot rot.
