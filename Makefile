@@ -98,7 +98,8 @@ adapters: ## build the OpenHaptics (fake HD API) and Simulink adapters and run t
 
 SOAK_STEPS ?= 1e7
 soak: build ## closed-loop soak with fault injection (SOAK_STEPS=1e5 for the CI size) -> build/soak/
-	$(PY) soak/run_soak.py --steps $(SOAK_STEPS) --seed 1 --rate 1e-3 --sanitize 1e6
+	$(PY) soak/run_soak.py --steps $(SOAK_STEPS) --seed 1 --rate 1e-3 --sanitize 1e6 \
+	  --param-writer 50 --tsan 1e6
 
 coverage: setup ## line/branch coverage of runtime/src -> build/coverage/; fails on an untaken fault branch
 	$(PY) coverage/run_coverage.py

@@ -21,7 +21,9 @@ set(SOAK_STRICT -Wall -Wextra -Wpedantic -Wdouble-promotion -Wshadow -Werror)
 add_executable(soak soak.c alloc_count.c ../sim/c/ph15sim.c)
 target_compile_options(soak PRIVATE ${SOAK_STRICT})
 target_include_directories(soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ../sim/c ../runtime/src)
-target_link_libraries(soak PRIVATE ph15)
+# Threads: the --param-writer thread (row 21, concurrent parameter update)
+find_package(Threads REQUIRED)
+target_link_libraries(soak PRIVATE ph15 Threads::Threads)
 # every heap call of an object linked into the executable goes through alloc_count.c
 target_link_options(soak PRIVATE
   "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free"

@@ -31,6 +31,17 @@ Properties (each is a row of the summary, with the measured value and its bound)
   record** complete and unchanged until recovery (row 22); **RAMP** never grows |tau|.
 * **replay**: the FNV-1a hash of the whole output stream is identical for two runs with
   the same seed and differs for another seed.
+* **concurrent parameter update** (reliability.md (b) row 21, ``--param-writer``): a
+  non-RT writer thread publishes configurations (gains, blend time, fault reaction; every
+  50th attempt invalid and refused) through a ph15_update mailbox while the RT loop applies
+  them at every cycle boundary. Every soak check above must hold in that run too; every
+  taken set is bit-identical to the published one (no torn set) and versions strictly
+  increase. The writer is asynchronous, so that run's hash is a function of the seed *and*
+  of its apply schedule (cycle, version): the run logs the schedule, a single-threaded run
+  replays it (``--param-replay``) and must give the same output hash bit for bit; the plain
+  replay property (same seed, no writer) is kept as it was. ``--tsan`` adds the same
+  writer run built with gcc ``-fsanitize=thread`` (build/soak-tsan): no report, and its
+  schedule replayed by the -O2 build gives its hash.
 * **cost**: callgrind on a slice of the normal path (no injection): instructions per
   ph15_step <= STEP_BUDGET_X_TRIG x the trig floor (sin + cos of q1..q3 in the same binary,
   bench/c/entry_trig.c). The budget is 10 x: a regression guard above the bench's spread
@@ -164,6 +175,79 @@ def sanitized(steps: int = 100_000, seed: int = 1, rate: float = 3e-3) -> dict[s
             "report": p.stderr[-2000:] if not ok else ""}
 
 
+def param_update(steps: int, seed: int = 1, rate: float = 1e-3, period_us: float = 0.0,
+                 exe: Path = EXE, writer_exe: Path | None = None,
+                 env: dict[str, str] | None = None) -> dict[str, Any]:
+    """Row 21: the soak with the parameter writer thread (``writer_exe``, default ``exe``),
+    its apply schedule logged, then replayed single-threaded by ``exe``."""
+    with tempfile.TemporaryDirectory() as td:
+        log = Path(td) / "schedule.txt"
+        wexe = writer_exe or exe
+        cmd = [str(wexe), *soak_args(steps, seed, rate,
+                                     ("--param-writer", repr(float(period_us)),
+                                      "--param-log", str(log))), "--json", str(Path(td) / "w.json")]
+        t0 = time.perf_counter()
+        p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        wall = time.perf_counter() - t0
+        ok_run = p.returncode == 0 and (Path(td) / "w.json").exists() and \
+            "WARNING: ThreadSanitizer" not in p.stderr
+        if not ok_run:
+            return {"ok_run": False, "returncode": p.returncode, "report": p.stderr[-4000:]}
+        w = json.loads((Path(td) / "w.json").read_text())
+        w["wall_s"] = wall
+        r = run(steps, seed, rate, extra=("--param-replay", str(log)), exe=exe)
+    return {"ok_run": True, "returncode": p.returncode, "writer": w, "replay": r,
+            "identical": w["hash"] == r["hash"] and w["plant_hash"] == r["plant_hash"],
+            "report": ""}
+
+
+def tsan_param_update(steps: int = 30_000, seed: int = 1, rate: float = 3e-3) -> dict[str, Any]:
+    """The writer run under ThreadSanitizer (gcc -fsanitize=thread, build/soak-tsan; every
+    object of the soak instrumented, the runtime included): no report; its schedule replayed
+    by the -O2 build reproduces its hash."""
+    flags = "-fsanitize=thread -fno-omit-frame-pointer"
+    exe = build(REPO / "build" / "soak-tsan",
+                (f"-DCMAKE_C_FLAGS={flags}", f"-DCMAKE_EXE_LINKER_FLAGS={flags}",
+                 "-DCMAKE_BUILD_TYPE=Debug"))
+    env = dict(os.environ, TSAN_OPTIONS="halt_on_error=1 exitcode=66")
+    res = param_update(steps, seed, rate, 0.0, exe=EXE if EXE.exists() else exe,
+                       writer_exe=exe, env=env)
+    res["steps"] = steps
+    return res
+
+
+def param_rows(pu: dict[str, Any], model: dict[str, Any]) -> list[dict[str, Any]]:
+    """The summary rows of one param_update() result."""
+    rows: list[dict[str, Any]] = []
+    if not pu["ok_run"]:
+        return [{"property": "param writer: soak with the writer thread runs", "measured":
+                 f"rc {pu['returncode']}", "bound": "rc 0", "ok": False}]
+    w, r = pu["writer"], pu["replay"]
+    u = w["param_update"]
+    rows.append({"property": "param writer: published / applied / refused; torn, version and "
+                             "ack regressions, errors, schedule dropped",
+                 "measured": [u["published"], u["applied"], u["refused"], u["torn"],
+                              u["version_regressions"], u["ack_regressions"],
+                              u["writer_errors"] + u["apply_errors"], u["schedule_dropped"]],
+                 "bound": "> 0, > 0, > 0; 0, 0, 0, 0, 0",
+                 "ok": u["published"] > 0 and u["applied"] > 0 and u["refused"] > 0
+                 and u["torn"] == 0 and u["version_regressions"] == 0
+                 and u["ack_regressions"] == 0 and u["writer_errors"] == 0
+                 and u["apply_errors"] == 0 and u["schedule_dropped"] == 0
+                 and u["acknowledged"] == u["last_version"]})
+    failed = [c["property"] for c in checks(w, derive_bounds(model, w)) if not c["ok"]]
+    rows.append({"property": "param writer: every soak check holds with the writer",
+                 "measured": failed, "bound": [], "ok": not failed})
+    ru = r["param_update"]
+    rows.append({"property": "param writer: threaded run = single-threaded replay of its "
+                             "apply schedule (hash)",
+                 "measured": [w["hash"], r["hash"], ru["schedule_used"]],
+                 "bound": f"equal, {u['schedule_len']} entries used",
+                 "ok": pu["identical"] and ru["schedule_used"] == u["schedule_len"]
+                 and ru["replay_errors"] == 0 and ru["torn"] == 0})
+    return rows
+
+
 _HEAP = re.compile(r"total heap usage: ([\d,]+) allocs, ([\d,]+) frees")
 _ERRS = re.compile(r"ERROR SUMMARY: (\d+) errors")
 
@@ -242,7 +326,8 @@ def checks(s: dict[str, Any], b: dict[str, list[float]]) -> list[dict[str, Any]]
 
 
 def summarize(steps: int, seed: int, rate: float, *, replay: bool = True,
-              cost: bool = True, memory: bool = True, exe: Path = EXE) -> dict[str, Any]:
+              cost: bool = True, memory: bool = True, exe: Path = EXE,
+              param_writer: float | None = None) -> dict[str, Any]:
     """Run the soak (twice for the replay, in parallel; plus a run with another seed) and
     everything else; return the summary dict."""
     seeds = [seed, seed] if replay else [seed]
@@ -265,6 +350,14 @@ def summarize(steps: int, seed: int, rate: float, *, replay: bool = True,
         rows.append({"property": "bit-identical replay (same seed; other seed differs)",
                      "measured": [res[0]["hash"], res[1]["hash"], res[2]["hash"]],
                      "bound": "a == b != other", "ok": same and differs})
+    if param_writer is not None:
+        pu = param_update(steps, seed, rate, param_writer, exe=exe)
+        out["param_update"] = {k: v for k, v in pu.items() if k not in ("writer", "replay")}
+        if pu["ok_run"]:
+            out["param_update"]["writer_summary"] = pu["writer"]["param_update"]
+            out["param_update"]["hashes"] = [pu["writer"]["hash"], pu["replay"]["hash"]]
+            out["param_update"]["wall_s"] = pu["writer"]["wall_s"]
+        rows += param_rows(pu, model)
     if cost:
         cg = callgrind_per_step()
         out["callgrind"] = cg
@@ -302,6 +395,11 @@ def report(res: dict[str, Any]) -> str:
     for r in res["checks"]:
         lines.append(f"  [{'ok' if r['ok'] else 'FAIL'}] {r['property']}: {r['measured']} "
                      f"(bound {r['bound']})")
+    if "param_update" in res and "writer_summary" in res["param_update"]:
+        u = res["param_update"]["writer_summary"]
+        lines.append(f"param writer: {u['published']} sets published, {u['applied']} applied "
+                     f"({u['applied_in_fault']} during a fault), {u['refused']} refused, "
+                     f"max version gap {u['max_version_gap']}, torn {u['torn']}")
     if "callgrind" in res:
         cg = res["callgrind"]
         lines.append(f"callgrind: {cg['ph15_step']:.1f} instr/step, trig floor "
@@ -321,11 +419,28 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-memcheck", action="store_true", help="skip valgrind memcheck")
     ap.add_argument("--sanitize", type=float, default=0, metavar="STEPS",
                     help="also run STEPS cycles of an ASan+UBSan+LSan build (build/soak-san)")
+    ap.add_argument("--param-writer", type=float, default=None, metavar="US",
+                    help="also run the soak with a parameter writer thread publishing every US "
+                         "microseconds (0: as fast as it can) and replay its apply schedule")
+    ap.add_argument("--tsan", type=float, default=0, metavar="STEPS",
+                    help="also run STEPS cycles with the writer under ThreadSanitizer "
+                         "(build/soak-tsan)")
     ap.add_argument("--out", type=Path, default=SUMMARY)
     a = ap.parse_args(argv)
     if not a.no_build:
         build()
-    res = summarize(int(a.steps), a.seed, a.rate, cost=not a.no_cost, memory=not a.no_memcheck)
+    res = summarize(int(a.steps), a.seed, a.rate, cost=not a.no_cost, memory=not a.no_memcheck,
+                    param_writer=a.param_writer)
+    if a.tsan:
+        ts = tsan_param_update(int(a.tsan), a.seed, a.rate)
+        res["tsan_param_update"] = {k: v for k, v in ts.items() if k not in ("writer", "replay")}
+        ok = ts["ok_run"] and ts["identical"]
+        res["checks"].append({"property": "ThreadSanitizer soak with the param writer: no report, "
+                                          "replay identical",
+                              "measured": f"rc {ts['returncode']}, identical "
+                                          f"{ts.get('identical')}",
+                              "bound": "rc 0, identical", "ok": ok})
+        res["ok"] = res["ok"] and ok
     if a.sanitize:
         san = sanitized(int(a.sanitize), a.seed, a.rate)
         res["sanitized"] = san

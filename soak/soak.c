@@ -7,7 +7,7 @@
  *
  *   soak [--steps N] [--seed S] [--rate R] [--id0 ID] [--reaction ramp|hold|mixed]
  *        [--host-qd] [--no-disturb] [--trig-floor] [--alloc-canary] [--json PATH]
- *        [--bounds] [--quiet]
+ *        [--bounds] [--quiet] [--param-writer US] [--param-log PATH] [--param-replay PATH]
  *
  * --rate R: probability per cycle that an injection starts while the loop is idle (no
  * injection, no fault, cool-down of 300 ms over). --id0: sample id of the reset sample
@@ -17,6 +17,21 @@
  * q1..q3 once per cycle in soak_trig_floor() (the bench's trig floor, for the callgrind
  * budget). --alloc-canary makes one malloc inside the loop (proves the counter sees loop
  * allocations). --bounds prints the model maxima the bounds of soak/run_soak.py need.
+ *
+ * Row 21 (concurrent parameter update, include/ph15/ph15_update.h): --param-writer US starts
+ * a non-RT writer thread that publishes a new configuration every US microseconds of wall
+ * time (0: as fast as it can) through a ph15_update_mailbox: version v's set is a
+ * deterministic function of v (gains K, D, blend time, fault reaction; writer_cfg()), and
+ * every 50th attempt is an invalid config that must be refused. The RT loop calls
+ * ph15_update_apply at every cycle boundary (before the cycle's sample, also while a fault
+ * is latched), checks that each set it takes is bit-identical to writer_cfg(version) as
+ * ph15_init derives it (no torn set) and that versions strictly increase, and logs (cycle,
+ * version) of every take. The writer is asynchronous, so the output hash of such a run is
+ * not a function of the seed alone; it is a function of the seed and that apply schedule:
+ * --param-log PATH writes the schedule, --param-replay PATH runs without any thread and
+ * publishes + applies the logged versions at the logged cycles, and must reproduce the
+ * threaded run's hash bit for bit (soak/run_soak.py). The plain replay check (two runs,
+ * same seed, no writer) is unchanged.
  *
  * Every cycle is checked here (counts in the JSON summary; soak/tests/test_soak.py
  * asserts them): every real of ph15_output finite; |tau_i| <= tau_max_i; |tau - tau_prev|
@@ -29,14 +44,19 @@
  * The output stream is hashed (FNV-1a 64 over the bytes of every ph15_output and the
  * status) for the bit-identical replay check.
  */
+#define _POSIX_C_SOURCE 200809L /* pthreads, nanosleep (the --param-writer thread) */
+
 #include <inttypes.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "alloc_count.h"
 #include "ph15/ph15.h"
+#include "ph15/ph15_update.h"
 #include "ph15_gen.h"
 #include "ph15_internal.h" /* ph15_check_input: which samples the runtime will use */
 #include "ph15sim.h"
@@ -192,6 +212,10 @@ typedef struct options {
     int alloc_canary;
     int quiet;
     const char *json;
+    int param_writer;          /* 1: a writer thread publishes configurations (row 21) */
+    double param_period_us;    /* its period [us of wall time]; 0: as fast as it can */
+    const char *param_log;     /* write the apply schedule (cycle, version) here */
+    const char *param_replay;  /* apply this schedule, single-threaded */
 } options;
 
 typedef struct shadow {
@@ -411,6 +435,10 @@ static int parse(int argc, char **argv, options *o) {
     o->alloc_canary = 0;
     o->quiet = 0;
     o->json = NULL;
+    o->param_writer = 0;
+    o->param_period_us = 0.0;
+    o->param_log = NULL;
+    o->param_replay = NULL;
     for (a = 1; a < argc; ++a) {
         const char *s = argv[a];
         const char *v = a + 1 < argc ? argv[a + 1] : NULL;
@@ -431,6 +459,16 @@ static int parse(int argc, char **argv, options *o) {
             ++a;
         } else if (strcmp(s, "--json") == 0 && v) {
             o->json = v;
+            ++a;
+        } else if (strcmp(s, "--param-writer") == 0 && v) {
+            o->param_writer = 1;
+            o->param_period_us = strtod(v, NULL);
+            ++a;
+        } else if (strcmp(s, "--param-log") == 0 && v) {
+            o->param_log = v;
+            ++a;
+        } else if (strcmp(s, "--param-replay") == 0 && v) {
+            o->param_replay = v;
             ++a;
         } else if (strcmp(s, "--host-qd") == 0) {
             o->host_qd = 1;
@@ -454,12 +492,168 @@ static int parse(int argc, char **argv, options *o) {
         fprintf(stderr, "soak: --rate must be in [0, 1]\n");
         return 0;
     }
+    if (o->param_writer && (o->param_replay != NULL || !(o->param_period_us >= 0.0 &&
+                                                         o->param_period_us <= 1e6))) {
+        fprintf(stderr, "soak: --param-writer needs a period in [0, 1e6] us and no --param-replay\n");
+        return 0;
+    }
     return 1;
 }
 
 static void controller_config(ph15_config *cfg, int reaction) {
     ph15_config_default(cfg);
     cfg->fault_reaction = reaction ? PH15_REACT_HOLD : PH15_REACT_RAMP;
+}
+
+/* --- row 21: the parameter writer -------------------------------------------------------- */
+
+#define PW_LOG_CAP (1u << 20)   /* apply schedule entries kept (one take per ~20 cycles) */
+#define PW_REFUSE_EVERY 50u     /* every 50th attempt publishes an invalid config */
+
+/* Version v's configuration: gains K in [5, 10] N/m, D in [4, 7] N s/m, blend time in
+ * [30, 80] ms, fault reaction by parity. Fields the soak's bounds depend on (Y, limits,
+ * v_max, tau_max, reject counters) are the defaults' in every set. */
+static void writer_cfg(ph15_config *cfg, uint32_t v) {
+    int i;
+    controller_config(cfg, (int)(v & 1u));
+    for (i = 0; i < 9; i += 4) {
+        cfg->K[i] = 5.0 + 0.5 * (double)(v % 11u);
+        cfg->D[i] = 4.0 + 0.5 * (double)(v % 7u);
+    }
+    cfg->blend_time = 0.03 + 0.01 * (double)(v % 6u);
+}
+
+typedef struct pw_writer_stats { /* the writer thread's own counts (read after join) */
+    uint64_t attempts, published, refused, errors, ack_regressions;
+} pw_writer_stats;
+
+typedef struct pw_reader_stats { /* the RT loop's counts */
+    uint64_t applied, applied_in_fault, torn, regressions, apply_errors, replay_errors;
+    uint32_t last_version, max_gap;
+    uint32_t sched_n, sched_i;
+    uint64_t sched_dropped;
+} pw_reader_stats;
+
+static ph15_update_mailbox g_mb;
+static uint32_t g_pw_stop; /* atomic: the RT loop has finished */
+static double g_pw_period_us;
+static pw_writer_stats g_pww;
+static pw_reader_stats g_pwr;
+static uint32_t g_sched_k[PW_LOG_CAP], g_sched_v[PW_LOG_CAP];
+static ph15_params g_pw_check; /* the RT loop's scratch for the torn-set check */
+
+static void *param_writer(void *arg) {
+    uint32_t next = 1u, last_ack = 0u;
+    (void)arg;
+    while (!__atomic_load_n(&g_pw_stop, __ATOMIC_ACQUIRE)) {
+        ph15_config cfg;
+        ph15_config_error err;
+        uint32_t v = 0u, ack;
+        g_pww.attempts += 1u;
+        writer_cfg(&cfg, next);
+        if (g_pww.attempts % PW_REFUSE_EVERY == 0u) {
+            cfg.K[4] = -1.0; /* not PSD: refused, nothing published */
+            if (ph15_update_publish(&g_mb, &cfg, &err, &v) != PH15_ERR_CONFIG ||
+                strcmp(err.field, "K") != 0 || v != 0u) {
+                g_pww.errors += 1u;
+            }
+            g_pww.refused += 1u;
+        } else if (ph15_update_publish(&g_mb, &cfg, &err, &v) != PH15_OK || v != next) {
+            g_pww.errors += 1u;
+        } else {
+            g_pww.published += 1u;
+            next += 1u;
+        }
+        ack = ph15_update_applied_version(&g_mb); /* which set the RT side runs */
+        if ((int32_t)(ack - last_ack) < 0) {
+            g_pww.ack_regressions += 1u;
+        }
+        last_ack = ack;
+        if (g_pw_period_us > 0.0) {
+            struct timespec ts;
+            ts.tv_sec = (time_t)(g_pw_period_us / 1e6);
+            ts.tv_nsec = (long)(fmod(g_pw_period_us, 1e6) * 1e3);
+            (void)nanosleep(&ts, NULL);
+        }
+    }
+    return NULL;
+}
+
+static int read_schedule(const char *path) {
+    FILE *f = fopen(path, "r");
+    unsigned long k, v;
+    if (f == NULL) {
+        fprintf(stderr, "soak: cannot read %s\n", path);
+        return 0;
+    }
+    while (fscanf(f, "%lu %lu", &k, &v) == 2) {
+        if (g_pwr.sched_n >= PW_LOG_CAP || v == 0u) {
+            fclose(f);
+            fprintf(stderr, "soak: bad or too long schedule %s\n", path);
+            return 0;
+        }
+        g_sched_k[g_pwr.sched_n] = (uint32_t)k;
+        g_sched_v[g_pwr.sched_n] = (uint32_t)v;
+        g_pwr.sched_n += 1u;
+    }
+    fclose(f);
+    return 1;
+}
+
+/* The cycle boundary of cycle k: take a new set if there is one (threaded run), or the
+ * logged one (replay); check it and log it. */
+static void param_cycle_boundary(const options *o, ph15_controller *ctl, uint64_t k,
+                                 int faulted) {
+    uint32_t v = 0u;
+    int32_t r = PH15_UPDATE_NONE;
+    if (o->param_replay != NULL) {
+        if (g_pwr.sched_i < g_pwr.sched_n && g_sched_k[g_pwr.sched_i] == (uint32_t)k) {
+            ph15_config cfg;
+            v = g_sched_v[g_pwr.sched_i];
+            g_pwr.sched_i += 1u;
+            writer_cfg(&cfg, v);
+            if (ph15_update_publish(&g_mb, &cfg, NULL, NULL) != PH15_OK ||
+                ph15_update_apply(ctl, &g_mb, NULL) != PH15_UPDATE_TAKEN) {
+                g_pwr.replay_errors += 1u;
+                return;
+            }
+            r = PH15_UPDATE_TAKEN;
+        }
+    } else {
+        r = ph15_update_apply(ctl, &g_mb, &v);
+    }
+    if (r < 0) {
+        g_pwr.apply_errors += 1u;
+    }
+    if (r != PH15_UPDATE_TAKEN) {
+        return;
+    }
+    {
+        ph15_config cfg;
+        const uint32_t gap = v - g_pwr.last_version;
+        g_pwr.applied += 1u;
+        g_pwr.applied_in_fault += faulted ? 1u : 0u;
+        if ((int32_t)gap <= 0) {
+            g_pwr.regressions += 1u;
+        } else if (gap > g_pwr.max_gap) {
+            g_pwr.max_gap = gap;
+        }
+        g_pwr.last_version = v;
+        writer_cfg(&cfg, v); /* what version v must be, bit for bit */
+        if (ph15_params_derive(&g_pw_check, &cfg, NULL) != PH15_OK ||
+            memcmp(&g_pw_check, &ctl->params, sizeof(g_pw_check)) != 0) {
+            g_pwr.torn += 1u;
+        }
+        if (o->param_replay == NULL) {
+            if (g_pwr.sched_n < PW_LOG_CAP) {
+                g_sched_k[g_pwr.sched_n] = (uint32_t)k;
+                g_sched_v[g_pwr.sched_n] = v;
+                g_pwr.sched_n += 1u;
+            } else {
+                g_pwr.sched_dropped += 1u;
+            }
+        }
+    }
 }
 
 static void shadow_push(const ph15_input *in, ph15_status st, const ph15_output *out,
@@ -720,6 +914,7 @@ int main(int argc, char **argv) {
     int32_t fault_cause = PH15_CAUSE_NONE;
     unsigned char *scratch;
     FILE *jf;
+    pthread_t pw_thread;
 
     if (!parse(argc, argv, &o)) {
         return 2;
@@ -808,6 +1003,19 @@ int main(int argc, char **argv) {
         return 3;
     }
     t = DT;
+    if (ph15_update_init(&g_mb) != PH15_OK) {
+        return 3;
+    }
+    memset(&g_pwr, 0, sizeof(g_pwr));
+    memset(&g_pww, 0, sizeof(g_pww));
+    g_pw_period_us = o.param_period_us;
+    if (o.param_replay != NULL && !read_schedule(o.param_replay)) {
+        return 3;
+    }
+    if (o.param_writer && pthread_create(&pw_thread, NULL, param_writer, NULL) != 0) {
+        fprintf(stderr, "soak: cannot start the parameter writer thread\n");
+        return 3;
+    }
     alloc_init = soak_alloc_calls();
     alloc0 = soak_alloc_calls();
     free0 = soak_free_calls();
@@ -820,6 +1028,9 @@ int main(int argc, char **argv) {
         int valid, i_inj = 0, first_bad, rej, flt;
         const uint32_t prev_id = dev_id;
 
+        if (o.param_writer || o.param_replay != NULL) {
+            param_cycle_boundary(&o, &ctl, k, faulted); /* row 21: a cycle boundary */
+        }
         if (o.alloc_canary && k == o.steps / 2u + 1u) {
             void *p = malloc(16u); /* deliberate: the counter must report exactly 1 */
             g_sink += p != NULL ? 1.0 : 0.0;
@@ -1221,6 +1432,22 @@ int main(int argc, char **argv) {
     }
     alloc1 = soak_alloc_calls();
     free1 = soak_free_calls();
+    if (o.param_writer) {
+        __atomic_store_n(&g_pw_stop, 1u, __ATOMIC_RELEASE);
+        (void)pthread_join(pw_thread, NULL);
+    }
+    if (o.param_log != NULL) {
+        FILE *lf = fopen(o.param_log, "w");
+        uint32_t n;
+        if (lf == NULL) {
+            fprintf(stderr, "soak: cannot write %s\n", o.param_log);
+            return 5;
+        }
+        for (n = 0u; n < g_pwr.sched_n; ++n) {
+            fprintf(lf, "%u %u\n", (unsigned)g_sched_k[n], (unsigned)g_sched_v[n]);
+        }
+        fclose(lf);
+    }
 
     /* summary ------------------------------------------------------------------------------ */
     jf = o.json ? fopen(o.json, "w") : stdout;
@@ -1277,6 +1504,20 @@ int main(int argc, char **argv) {
                 ", \"hold_recoveries\": %" PRIu64 ", \"fault_cycles\": %" PRIu64
                 ", \"reset_deferred\": %" PRIu64 ",\n",
             C.recoveries, C.ramp_recoveries, C.hold_recoveries, C.fault_ticks, C.reset_fail);
+    fprintf(jf, " \"param_update\": {\"writer\": %d, \"replay\": %d, \"period_us\": %.17g, "
+                "\"attempts\": %" PRIu64 ", \"published\": %" PRIu64 ", \"refused\": %" PRIu64
+                ", \"writer_errors\": %" PRIu64 ", \"ack_regressions\": %" PRIu64
+                ", \"applied\": %" PRIu64 ", \"applied_in_fault\": %" PRIu64
+                ", \"torn\": %" PRIu64 ", \"version_regressions\": %" PRIu64
+                ", \"apply_errors\": %" PRIu64 ", \"replay_errors\": %" PRIu64
+                ", \"last_version\": %u, \"acknowledged\": %u, \"max_version_gap\": %u"
+                ", \"schedule_len\": %u, \"schedule_used\": %u, \"schedule_dropped\": %" PRIu64 "},\n",
+            o.param_writer, o.param_replay != NULL, o.param_period_us, g_pww.attempts,
+            g_pww.published, g_pww.refused, g_pww.errors, g_pww.ack_regressions, g_pwr.applied,
+            g_pwr.applied_in_fault, g_pwr.torn, g_pwr.regressions, g_pwr.apply_errors,
+            g_pwr.replay_errors, (unsigned)g_pwr.last_version,
+            (unsigned)ph15_update_applied_version(&g_mb), (unsigned)g_pwr.max_gap,
+            (unsigned)g_pwr.sched_n, (unsigned)g_pwr.sched_i, g_pwr.sched_dropped);
     fprintf(jf, " \"disturbances\": {\"pushes\": %" PRIu64 ", \"mode_switches\": %" PRIu64
                 ", \"payload_steps\": %" PRIu64 ", \"id_wraps\": %" PRIu64 "},\n",
             C.pushes, C.mode_switches, C.payload_steps, C.id_wraps);

@@ -22,6 +22,8 @@ from soak import run_soak
 STEPS = 100_000
 SEED = 1
 RATE = 3e-3  # injections per idle cycle: about 80 injections in 100 s of simulated time
+PARAM_PERIOD_US = 0.0  # row 21: the writer thread publishes as fast as it can
+TSAN_STEPS = 30_000
 
 pytestmark = pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")
 
@@ -30,7 +32,8 @@ pytestmark = pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not
 def soak() -> dict[str, Any]:
     exe = run_soak.build()
     have_vg = shutil.which("valgrind") is not None
-    return run_soak.summarize(STEPS, SEED, RATE, cost=have_vg, memory=have_vg, exe=exe)
+    return run_soak.summarize(STEPS, SEED, RATE, cost=have_vg, memory=have_vg, exe=exe,
+                              param_writer=PARAM_PERIOD_US)
 
 
 def _check(res: dict[str, Any], prefix: str) -> dict[str, Any]:
@@ -181,3 +184,49 @@ def test_sanitized_soak_clean_and_identical(soak, proof):
     assert san["ok"], san
     assert san["hash"] == soak["summary"]["hash"], (san["hash"], soak["summary"]["hash"])
     proof.record(f"sanitized soak rc {san['returncode']}, hash {san['hash']} (= -O2 build)")
+
+
+def test_param_writer_concurrent_update(soak, proof):
+    """Row 21: with a non-RT writer thread publishing configurations (gains, blend time,
+    fault reaction; every 50th attempt invalid) as fast as it can through a ph15_update
+    mailbox and the RT loop applying at every cycle boundary, every soak check holds, every
+    taken set is bit-identical to the published one, versions strictly increase (newest
+    taken, older ones skipped), the invalid configs are refused, and the acknowledged
+    version is the last one taken."""
+    for p in ("param writer: published", "param writer: every soak check"):
+        r = _check(soak, p)
+        assert r["ok"], r
+    u = soak["param_update"]["writer_summary"]
+    # the newest-wins path ran (how many sets the loop takes depends on how the OS schedules
+    # the two threads, e.g. 62 when they shared one core, ~10^5 on two: not asserted)
+    assert u["max_version_gap"] > 1, u
+    proof.record(f"{u['published']} sets published, {u['applied']} applied "
+                 f"({u['applied_in_fault']} while a fault was latched), {u['refused']} refused, "
+                 f"max version gap {u['max_version_gap']}, torn {u['torn']}, version "
+                 f"regressions {u['version_regressions']}")
+
+
+def test_param_writer_run_replays_bit_identical(soak, proof):
+    """Row 21 + replay: the writer run's output hash is reproduced bit for bit by a
+    single-threaded run that publishes and applies the logged versions at the logged cycles
+    (the asynchronous writer changes the run only through its apply schedule; the plain
+    same-seed replay without the writer is test_replay_bit_identical)."""
+    r = _check(soak, "param writer: threaded run = single-threaded replay")
+    assert r["ok"], r
+    proof.record(f"writer run hash {r['measured'][0]} = replay {r['measured'][1]} "
+                 f"({r['measured'][2]} applies replayed)")
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc not installed")
+def test_param_writer_thread_sanitizer(proof):
+    """Row 21 "TSan clean during the soak": the writer run built with gcc -fsanitize=thread
+    (every object instrumented, the runtime included) gives no ThreadSanitizer report, and
+    its schedule replayed by the -O2 build gives the same output hash."""
+    ts = run_soak.tsan_param_update(TSAN_STEPS, SEED, RATE)
+    if not ts["ok_run"] and "FATAL: ThreadSanitizer" in ts["report"]:
+        pytest.skip("ThreadSanitizer cannot start here: " + ts["report"][-300:])
+    assert ts["ok_run"], ts["report"]
+    assert ts["identical"], ts
+    u = ts["writer"]["param_update"]
+    proof.record(f"TSan soak {TSAN_STEPS} cycles: no report; {u['published']} sets published, "
+                 f"{u['applied']} applied; replay hash identical")
