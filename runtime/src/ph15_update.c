@@ -20,14 +20,16 @@
 #include "ph15_internal.h"
 #include "ph15/ph15_update.h"
 
-#if !(defined(__GNUC__) || defined(__clang__))
-#error "ph15_update.c needs the GCC/Clang __atomic builtins (C99 has no atomics): build it \
-with gcc, clang or arm-none-eabi-gcc, or leave ph15_update.c out of the build (row 21's \
-API is then unavailable; the host swaps configurations between steps with ph15_init)."
+/* C99 has no atomics: the mailbox needs the GCC/Clang __atomic builtins (gcc, clang,
+ * arm-none-eabi-gcc). Written as #if/#else so static analysers take the compiling branch. */
+#if defined(__GNUC__) || defined(__clang__)
+#if defined(__GCC_ATOMIC_INT_LOCK_FREE) && (__GCC_ATOMIC_INT_LOCK_FREE != 2)
+/* e.g. Cortex-M0/M0+: the "atomics" would be libatomic calls that may take a lock, and
+ * the RT side could block inside one */
+#error "ph15_update.c: 32-bit atomics are not always lock-free on this target: row 21's mailbox is unavailable"
 #endif
-#if defined(__GCC_ATOMIC_INT_LOCK_FREE) && __GCC_ATOMIC_INT_LOCK_FREE != 2
-#error "ph15_update.c: 32-bit atomics are not always lock-free on this target (e.g. \
-Cortex-M0/M0+): the RT side could block inside a libatomic lock; the API is unavailable."
+#else
+#error "ph15_update.c needs the GCC/Clang __atomic builtins: build it with gcc or clang, or leave it out (then swap configurations between steps with ph15_init)"
 #endif
 
 #define PH15_UPD_MAGIC 0x55504454u /* "UPDT" */
@@ -107,7 +109,7 @@ ph15_status ph15_update_publish(ph15_update_mailbox *mb, const ph15_config *cfg,
     slot->version = v;
     slot->reserved = 0u;
     mb->back = upd_exchange(&mb->shared, mb->back | PH15_UPD_NEW, __ATOMIC_ACQ_REL) & PH15_UPD_IDX;
-    mb->next_version = v + 1u == 0u ? 1u : v + 1u; /* 0 means "none": skipped on wrap */
+    mb->next_version = (v == UINT32_MAX) ? 1u : v + 1u; /* 0 means "none": skipped on wrap */
     mb->publications += 1u;
     upd_store(&mb->published, v, __ATOMIC_RELEASE);
     upd_store(&mb->writer_busy, 0u, __ATOMIC_RELEASE);
@@ -128,7 +130,7 @@ static void rederive_state(const ph15_params *params, ph15_state *s, const ph15_
      * host or filtered; 0 before the first cycle after reset) */
     for (i = 0; i < 3; ++i) {
         const ph15_real dY = Y_old[i] - cfg->ndob_Y[i];
-        if (dY != PH15_R(0.0)) {
+        if (dY < PH15_R(0.0) || dY > PH15_R(0.0)) { /* != without -Wfloat-equal: Y is finite */
             const ph15_real shift = dY * s->qd_filt[i];
             s->z[i] += shift;
             s->u_prev[i] += shift;
