@@ -84,6 +84,17 @@
  * (checked at compile time: on Cortex-M0/M0+ they are not, and this API is not available).
  *
  * Units: those of ph15_config (ph15.h). Scalar type: as ph15.h (PH15_USE_FLOAT).
+ *
+ * Use (tests: runtime/tests/test_update.c, stress_update.c; soak/soak.c --param-writer):
+ *
+ *   static ph15_update_mailbox mb;          // shared, caller-owned
+ *   ph15_update_init(&mb);                  // before the threads start
+ *   // non-RT thread (GUI, ROS parameter callback, ...):
+ *   if (ph15_update_publish(&mb, &cfg, &err, &v) != PH15_OK) report(err.field, err.reason);
+ *   while (ph15_update_applied_version(&mb) != v) sleep_ms(1);   // optional: wait for ack
+ *   // RT thread, once per tick:
+ *   (void)ph15_update_apply(&ctl, &mb, NULL);   // cycle boundary: never blocks
+ *   ph15_step(&ctl, &in, &out);
  */
 #ifndef PH15_PH15_UPDATE_H
 #define PH15_PH15_UPDATE_H
