@@ -18,7 +18,7 @@ set(CMAKE_C_FLAGS_RELEASE "-O2")  # no -ffast-math anywhere: NaN checks must sur
 set(PH15_GENERATED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../generated" CACHE PATH "generated model")
 set(PH15_RUNTIME_SOURCES
   src/ph15_config.c src/ph15_info.c src/ph15_laws.c src/ph15_ndob.c
-  src/ph15_reference.c src/ph15_safety.c src/ph15_step.c)
+  src/ph15_reference.c src/ph15_safety.c src/ph15_step.c src/ph15_update.c)
 # hand-written code: the project's strict set; generated code: the set issue #2 requires
 set(PH15_STRICT -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Wshadow -Werror)
 set(PH15_GEN_FLAGS -Wall -Wextra -Wpedantic -Wdouble-promotion -Werror)
@@ -73,6 +73,27 @@ if(PH15_BUILD_TESTS)
       add_test(NAME ${exe} COMMAND ${exe})
     endforeach()
   endforeach()
+
+  # reliability.md (b) row 21: a writer thread publishing parameter sets against the stepping
+  # RT loop (tests/stress_update.c), natively in both precisions and under ThreadSanitizer
+  # (clang, every runtime source instrumented; tests/run_tsan_stress.sh skips with a message,
+  # exit 77, when clang or its TSan runtime is missing)
+  find_package(Threads REQUIRED)
+  foreach(variant ph15 ph15f)
+    add_executable(stress_update_${variant} tests/stress_update.c)
+    target_compile_options(stress_update_${variant} PRIVATE ${PH15_STRICT})
+    target_link_libraries(stress_update_${variant} PRIVATE ${variant} Threads::Threads)
+    add_test(NAME stress_update_${variant} COMMAND stress_update_${variant})
+  endforeach()
+  find_program(PH15_CLANG NAMES clang clang-18 clang-17 clang-16 clang-15 clang-14)
+  if(NOT PH15_CLANG)
+    set(PH15_CLANG "")
+  endif()
+  add_test(NAME stress_update_tsan
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/tests/run_tsan_stress.sh" "${PH15_CLANG}"
+            "${CMAKE_CURRENT_SOURCE_DIR}" "${PH15_GENERATED_DIR}"
+            "${CMAKE_CURRENT_BINARY_DIR}/tsan")
+  set_tests_properties(stress_update_tsan PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 # The README's servo-loop example: built and run as a test so the README cannot rot.
@@ -138,6 +159,7 @@ if(PH15_INSTALL)
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(FILES
     "${CMAKE_CURRENT_SOURCE_DIR}/include/ph15/ph15.h"
+    "${CMAKE_CURRENT_SOURCE_DIR}/include/ph15/ph15_update.h"
     "${PH15_GENERATED_DIR}/ph15_gen_params.h"
     "${PH15_GENERATED_DIR}/ph15_gen.h"
     "${PH15_GENERATED_DIR}/ph15_genf.h"

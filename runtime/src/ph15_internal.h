@@ -101,6 +101,10 @@ static inline ph15_real ph15_det3(const ph15_real A[9]) {
 
 /* --- modules --------------------------------------------------------------------- */
 
+/** Validate cfg and derive the constants into p (what ph15_init does to c->params). On
+ *  failure p->magic is 0 and err names the field, exactly as ph15_init. */
+ph15_status ph15_params_derive(ph15_params *p, const ph15_config *cfg, ph15_config_error *err);
+
 void ph15_model_eval(const ph15_params *p, const ph15_real q[3], const ph15_real qd[3],
                      ph15_model_terms *m);
 
