@@ -177,6 +177,10 @@ def tool_cppcheck(entries: list[dict], used: Counter) -> Result:
     findings: set[Finding] = set()
     for n, (define, model) in enumerate(BUILDS):
         build = OUT / "cppcheck" / str(n)
+        # fresh every run: the MISRA addon's whole-program data in a reused build dir kept a
+        # header's old line numbers after a regeneration and reported its typedef twice
+        # (rule 5.6) against the file as it is now
+        shutil.rmtree(build, ignore_errors=True)
         build.mkdir(parents=True, exist_ok=True)
         r = run(["cppcheck", "--std=c99", "--enable=warning,style,performance,portability",
                  "--inline-suppr", "--addon=misra", "--error-exitcode=0", "-q",
