@@ -48,7 +48,7 @@ EXCLUSIONS = REPO / "coverage" / "exclusions.json"
 STRICT_FILES = ("ph15_safety.c",)
 #: in ph15_step.c: every branch of these functions (the fault and rejection paths)
 FAULT_FUNCTIONS = ("latch", "fault_reaction", "latched_reaction", "reject", "step_impl")
-FLAGS = ["-DCMAKE_BUILD_TYPE=Debug", "-DCMAKE_C_FLAGS=--coverage -O0",
+FLAGS = ["-DCMAKE_BUILD_TYPE=Debug", "-DCMAKE_C_FLAGS=--coverage -O0", "-DPH15_SELFCHECK=ON",
          "-DCMAKE_EXE_LINKER_FLAGS=--coverage", "-DCMAKE_SHARED_LINKER_FLAGS=--coverage"]
 
 

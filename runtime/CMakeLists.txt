@@ -6,6 +6,8 @@ project(ph15 VERSION 0.1.0 LANGUAGES C)
 
 option(PH15_BUILD_TESTS "Build the cmocka tests" ON)
 option(PH15_SANITIZE "Build with ASan + UBSan (float-divide-by-zero, float-cast-overflow)" OFF)
+option(PH15_SELFCHECK "Test builds: run the ordered input diagnosis on every sample and abort if it
+  disagrees with the fast predicate (on with PH15_SANITIZE; coverage sets it)" ${PH15_SANITIZE})
 
 set(CMAKE_C_STANDARD 99)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -26,6 +28,9 @@ set_source_files_properties(${PH15_RUNTIME_SOURCES} PROPERTIES COMPILE_OPTIONS "
 set_source_files_properties("${PH15_GENERATED_DIR}/ph15_gen.c" "${PH15_GENERATED_DIR}/ph15_genf.c"
   PROPERTIES COMPILE_OPTIONS "${PH15_GEN_FLAGS}")
 
+if(PH15_SELFCHECK)
+  add_compile_definitions(PH15_SELFCHECK)
+endif()
 if(PH15_SANITIZE)
   set(PH15_SAN -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflow
                -fno-sanitize-recover=all -fno-omit-frame-pointer)

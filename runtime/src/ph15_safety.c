@@ -8,6 +8,10 @@
  */
 #include "ph15_internal.h"
 
+#ifdef PH15_SELFCHECK
+#include <stdlib.h> /* abort: test builds only */
+#endif
+
 static int32_t check_vec(const ph15_real v[3], ph15_real limit, int32_t nonfinite,
                          int32_t range) {
     int i;
@@ -122,7 +126,18 @@ static int usable(const ph15_params *p, const ph15_state *s, const ph15_input *i
 }
 
 int32_t ph15_check_input(const ph15_params *p, const ph15_state *s, const ph15_input *in) {
+#ifdef PH15_SELFCHECK
+    /* test builds (sanitizers, coverage): the ordered diagnosis runs on every sample and
+     * must agree with the fast predicate, so every test and the soak check the equivalence
+     * the release build relies on */
+    const int32_t cause = diagnose(p, s, in);
+    if ((cause == PH15_CAUSE_NONE) != (usable(p, s, in) != 0)) {
+        abort();
+    }
+    return cause;
+#else
     return usable(p, s, in) ? PH15_CAUSE_NONE : diagnose(p, s, in);
+#endif
 }
 
 /* Upper and lower walls of one coordinate: a spring-damper that only pushes back into the
