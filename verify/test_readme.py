@@ -7,6 +7,17 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 README = (REPO / "README.md").read_text()
+#: where the tests the README cites live (pyproject's testpaths and the C tests)
+TEST_DIRS = (
+    "verify",
+    "runtime",
+    "sim/tests",
+    "soak/tests",
+    "firmware/tests",
+    "packaging/tests",
+    "adapters",
+    "fuzz",
+)
 
 
 def test_servo_loop_example_is_the_built_file(proof) -> None:
@@ -35,7 +46,11 @@ def test_readme_commands_are_make_targets(proof) -> None:
 def test_readme_names_existing_tests(proof) -> None:
     """Every test file and test function the README cites as evidence exists."""
     cited = re.findall(r"`((?:verify|runtime|sim)/[\w/]+\.py)(?:::(\w+)\*?)?`", README)
-    cited += [(f"verify/{f}", t) for f, t in re.findall(r"`(test_\w+\.py)(?:::(\w+)\*?)?`", README)]
+    bare = re.findall(r"`(test_\w+\.py)(?:::(\w+)\*?)?`", README)
+    for f, t in bare:  # a bare file name: the test directory that holds it
+        hits = sorted(p for d in TEST_DIRS for p in (REPO / d).rglob(f))
+        assert hits, f"{f} not found in {TEST_DIRS}"
+        cited.append((str(hits[0].relative_to(REPO)), t))
     assert cited
     for path, func in cited:
         text = (REPO / path).read_text()
@@ -51,3 +66,25 @@ def test_readme_images_exist(proof) -> None:
     missing = [i for i in images if not (REPO / i).is_file()]
     assert not missing, missing
     proof.record(f"{len(images)} images present")
+
+
+def test_readme_carries_the_fault_table(proof) -> None:
+    """The README's fault table is the projection (row, injection, tests, measured latency)
+    of docs/fault_table.md's 25 rows, and every test function it names exists."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("rft", REPO / "docs" / "readme_fault_table.py")
+    assert spec and spec.loader
+    rft = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rft)
+    full = (REPO / "docs" / "fault_table.md").read_text()
+    m = re.search(re.escape(rft.START) + r"\n(.*?)" + re.escape(rft.END), README, re.S)
+    assert m, "README lacks the fault-table block"
+    assert m.group(1) == rft.readme_block(full), "regenerate: python docs/readme_fault_table.py"
+    sources = "".join(
+        p.read_text() for d in TEST_DIRS for p in (REPO / d).rglob("*") if p.suffix in (".c", ".py")
+    )
+    names = set(re.findall(r"`(test_\w+?)`", m.group(1)))
+    missing = sorted(n for n in names if not re.search(rf"\b{n}\b", sources))
+    assert not missing, missing
+    proof.record(f"25 rows identical to docs/fault_table.md; {len(names)} test names found")
