@@ -3,6 +3,9 @@
 #   make -C firmware            both targets, size/stack report, budgets enforced (= `all`)
 #   make -C firmware qemu-test  record inputs on the host, replay them on the float build
 #                               under qemu-system-arm (mps2-an386), compare with the host
+#   make -C firmware cost       instructions per ph15_step under qemu-system-arm -icount on
+#                               both targets (M4F on mps2-an386, M7 on mps2-an500),
+#                               calibrated in the same run: build/firmware/cost.{md,json}
 #   make -C firmware clean
 #
 # Targets (issue #6):
@@ -64,7 +67,7 @@ APPWARN   := $(STRICT)
 
 TARGETS   := m4f m7
 
-.PHONY: all build report qemu-test qemu-images record clean
+.PHONY: all build report qemu-test qemu-images record cost cost-images clean
 .SECONDARY:
 
 all: report
@@ -140,6 +143,32 @@ qemu-images: $(REPLAY)/replay_m4f.elf $(REPLAY)/baremetal_isr_qemu.elf
 qemu-test: qemu-images
 	$(HOSTPY) $(FW)/compare_qemu.py --elf $(REPLAY)/replay_m4f.elf --npz $(REC_NPZ) --qemu $(QEMU) \
 	  --timeout $(QEMU_TIMEOUT) --budgets $(BUDGETS)
+
+# --- per-step cost (QEMU -icount instruction counts, both targets) ---------------------
+# qemu/cost_main.c replays the same recorded inputs and times every ph15_step call, the trig
+# floor and the fused dynamics call with SysTick; qemu/cost_cal.S holds the calibration
+# loops and the empty callees. cost_qemu.py runs both images with -icount (deterministic)
+# and writes cost.md / cost.json. QEMU counts instructions, not cycles: see firmware/README.md.
+
+COST_SRCS  := $(FW)/qemu/cost_main.c $(FW)/qemu/cost_cal.S $(FW)/qemu/startup_mps2.c
+COST_SHIFT ?= 10
+COST_ARGS  ?=
+
+define cost_rules
+$(REPLAY)/cost_$(1).elf: $(COST_SRCS) $(FW)/qemu/semihost.h $(REC_H) $(OUT)/$(1)/libph15.a \
+                         $(FW)/examples/cortexm.ld
+	$(CC) $(ARCH_$(1)) $(DEFS_$(1)) -std=c99 -O2 $(APPWARN) $(INCLUDES) -I$(REPLAY) \
+	  -I$(FW)/qemu -nostartfiles -Wl,--gc-sections -Wl,-T,$(FW)/examples/cortexm.ld \
+	  -Wl,-Map,$(REPLAY)/cost_$(1).map $(COST_SRCS) $(OUT)/$(1)/libph15.a -lm -lc -lgcc -o $$@
+endef
+$(foreach t,$(TARGETS),$(eval $(call cost_rules,$(t))))
+
+cost-images: $(foreach t,$(TARGETS),$(REPLAY)/cost_$(t).elf)
+
+cost: cost-images
+	$(HOSTPY) $(FW)/cost_qemu.py --dir $(REPLAY) --npz $(REC_NPZ) --qemu $(QEMU) \
+	  --objdump $(OBJDUMP) --shift $(COST_SHIFT) --timeout $(QEMU_TIMEOUT) --out $(OUT) \
+	  $(COST_ARGS)
 
 $(REPLAY):
 	mkdir -p $@
