@@ -269,3 +269,69 @@ def test_baremetal_isr_example_runs(proof):
     )
     assert m and int(m.group(1)) >= 200 and m.group(2) == "PH15_OK"
     assert int(m.group(3)) == 0 and int(m.group(4)) == 0
+
+
+@cache
+def cost_report() -> list[dict]:
+    """`make -C firmware cost` (both cost images under QEMU -icount), its cost.json."""
+    built()
+    _make("cost")
+    import json
+
+    return json.loads((OUT / "cost.json").read_text())
+
+
+@needs_qemu
+@pytest.mark.parametrize("name", ["m4f", "m7"])
+def test_qemu_cost_instruction_counts(name, proof):
+    """`make -C firmware cost` counts the instructions of every ph15_step call of the recorded
+    sequence on the M4F float build (mps2-an386) and the M7 double build (mps2-an500) under
+    QEMU -icount, with the tick-to-instruction conversion calibrated in the same run. Checked:
+    every status as recorded; the torque that of the host build of the same scalar type (the
+    M7's double FPU computes in double under QEMU); the check loop's measured instructions
+    per iteration equal its disassembly count; every count an integer within the timer's
+    resolution, finite and positive. Instruction counts, not timings: nothing is compared
+    with a time target."""
+    r = {x["target"]: x for x in cost_report()}[name]
+    cal = r["calibration"]
+    assert r["status_matches_recording"]
+    assert r["cycles"] == len(r["per_cycle"]["step"]) > 0
+    body = cal["loop_body_disassembly"]
+    assert (body["loop2"], body["loop5"]) == (2, 5)  # firmware/qemu/cost_cal.S
+    # resolution of one slope: 2 ticks over 2000 iterations, in instructions per iteration
+    assert abs(cal["check_loop_measured_instructions_per_iteration"] - body["loop5"]) < 0.01
+    assert cal["max_residual_instructions"] < 0.25
+    assert 0.99 < cal["measured_over_nominal"] < 1.01  # 2^shift ns per instruction at 25 MHz
+    for key in ("step", "trig", "dynamics"):
+        v = r["per_cycle"][key]
+        assert all(isinstance(x, int) and x > 0 for x in v), key
+    assert r["step_by_status"]["OK"]["n"] > 0
+    if r["scalar"] == "double":
+        # float arithmetic would differ by ~1e-7 relative: the double FPU works in QEMU
+        assert r["tau_vs_host_same_scalar"]["max_rel"] < 1e-10
+    s, ra, e = r["step_normal"], r["ratios"], r["estimate"]
+    assert s["n"] > 0 and s["median"] > 0 and r["trig"]["median"] > 0
+    proof.record(
+        f"{name} ({r['core']}, {r['scalar']}, -M {r['qemu_machine']}): ph15_step "
+        f"instructions per call over {s['n']} normal cycles: median {s['median']:.0f}, min "
+        f"{s['min']:.0f}, max {s['max']:.0f}; statuses {r['status_counts']}; trig floor "
+        f"{r['trig']['median']:.0f}, dynamics {r['dynamics']['median']:.0f}; step/trig "
+        f"{ra['step_over_trig']:.2f}, step/dynamics {ra['step_over_dynamics']:.2f}; "
+        f"calibration {cal['ticks_per_instruction']:.5f} ticks/instruction, check loop "
+        f"{cal['check_loop_measured_instructions_per_iteration']:.4f}/{body['loop5']}; "
+        f"ESTIMATE {e['us_at_1_ipc']:.1f} us at {e['part']} and 1 instruction/cycle"
+    )
+
+
+@needs_qemu
+def test_qemu_cost_run_is_deterministic():
+    """Two -icount runs of the M4F cost image give the same SysTick reading for every call."""
+    cost_report()
+    import cost_qemu
+
+    spec = cost_qemu.TARGETS["m4f"]
+    elf = OUT / "qemu" / "cost_m4f.elf"
+    a, b = (cost_qemu.run_image("qemu-system-arm", elf, spec, 10, 60.0) for _ in range(2))
+    assert a.cal == b.cal and a.null == b.null
+    for k in a.ticks:
+        assert (a.ticks[k] == b.ticks[k]).all(), k
