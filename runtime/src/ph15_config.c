@@ -7,6 +7,12 @@
 
 #include "ph15_internal.h"
 
+/* Unit plausibility (reliability.md (b) row 24, swapped units): a revolute joint's limit
+ * beyond one turn is degrees given for radians; a length beyond 2 m (the PHANToM 1.5A's tip
+ * moves within about 0.4 m) is millimetres given for metres. */
+#define PH15_TWO_PI_LIMIT PH15_R(6.283185307179586)
+#define PH15_LENGTH_LIMIT_M PH15_R(2.0)
+
 #ifdef PH15_USE_FLOAT
 static const ph15_real k_default_p[PH15_NP] = PH15_P_SET_CAVUSOGLU2002_F;
 #else
@@ -271,7 +277,10 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     enum_in(c, "gravity_off", cfg->gravity_off, 0, 1);
 
     enum_in(c, "reference", cfg->reference, PH15_REF_INPUT, PH15_REF_SETPOINT);
-    positive_n(c, "ref_pos_limit", &cfg->ref_pos_limit, 1);
+    if (positive_n(c, "ref_pos_limit", &cfg->ref_pos_limit, 1) &&
+        cfg->ref_pos_limit > PH15_LENGTH_LIMIT_M) {
+        fail(c, "ref_pos_limit", "beyond 2 m (millimetres instead of metres?)");
+    }
     positive_n(c, "ref_vel_limit", &cfg->ref_vel_limit, 1);
     positive_n(c, "ref_acc_limit", &cfg->ref_acc_limit, 1);
     positive_n(c, "circle_radius", &cfg->circle_radius, 1);
@@ -332,13 +341,33 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
                 fail(c, "q_min", "joint limits inverted (q_min >= q_max)");
             }
         }
+        /* swapped units (reliability.md (b) row 24): a revolute joint's limits beyond one
+         * turn are degrees given for radians, not a configuration */
+        for (i = 0; i < 3; ++i) {
+            if (PH15_FABS(cfg->q_min[i]) > PH15_TWO_PI_LIMIT) {
+                fail(c, "q_min", "beyond +-2 pi rad (degrees instead of radians?)");
+            }
+            if (PH15_FABS(cfg->q_max[i]) > PH15_TWO_PI_LIMIT) {
+                fail(c, "q_max", "beyond +-2 pi rad (degrees instead of radians?)");
+            }
+        }
     }
     if (finite_n(c, "coupling_min", &cfg->coupling_min, 1) &&
-        finite_n(c, "coupling_max", &cfg->coupling_max, 1) &&
-        !(cfg->coupling_min < cfg->coupling_max)) {
-        fail(c, "coupling_min", "coupling limits inverted");
+        finite_n(c, "coupling_max", &cfg->coupling_max, 1)) {
+        if (!(cfg->coupling_min < cfg->coupling_max)) {
+            fail(c, "coupling_min", "coupling limits inverted");
+        }
+        if (PH15_FABS(cfg->coupling_min) > PH15_TWO_PI_LIMIT) {
+            fail(c, "coupling_min", "beyond +-2 pi rad (degrees instead of radians?)");
+        }
+        if (PH15_FABS(cfg->coupling_max) > PH15_TWO_PI_LIMIT) {
+            fail(c, "coupling_max", "beyond +-2 pi rad (degrees instead of radians?)");
+        }
     }
-    nonneg_n(c, "q_plausible_margin", &cfg->q_plausible_margin, 1);
+    if (nonneg_n(c, "q_plausible_margin", &cfg->q_plausible_margin, 1) &&
+        cfg->q_plausible_margin > PH15_TWO_PI_LIMIT) {
+        fail(c, "q_plausible_margin", "beyond 2 pi rad (degrees instead of radians?)");
+    }
     nonneg_n(c, "joint_wall_k", &cfg->joint_wall_k, 1);
     nonneg_n(c, "joint_wall_d", &cfg->joint_wall_d, 1);
     nonneg_n(c, "joint_wall_tau_max", &cfg->joint_wall_tau_max, 1);
@@ -348,6 +377,14 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
         for (i = 0; i < 3; ++i) {
             if (!(cfg->ws_min[i] < cfg->ws_max[i])) {
                 fail(c, "ws_min", "workspace box inverted (ws_min >= ws_max)");
+            }
+        }
+        for (i = 0; i < 3; ++i) {
+            if (PH15_FABS(cfg->ws_min[i]) > PH15_LENGTH_LIMIT_M) {
+                fail(c, "ws_min", "beyond +-2 m (millimetres instead of metres?)");
+            }
+            if (PH15_FABS(cfg->ws_max[i]) > PH15_LENGTH_LIMIT_M) {
+                fail(c, "ws_max", "beyond +-2 m (millimetres instead of metres?)");
             }
         }
     }

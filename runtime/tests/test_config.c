@@ -338,6 +338,56 @@ static void test_enums_and_counters(void **unused) {
  * dt_max <= 0.1 s, filter cutoff below Nyquist, hands-on on-threshold > off-threshold,
  * the circle and the set-point inside ref_pos_limit, and forward-Euler observers need
  * L dt_max < 1 (L = Y / Mhat), while the exact (ZOH) discretisation accepts any L. */
+/* Claim (reliability.md (b) row 24, swapped units): joint and coupling limits given in
+ * degrees (beyond +-2 pi), a plausibility margin beyond 2 pi, and a workspace box or a
+ * reference limit given in millimetres (beyond 2 m) are refused naming the field; the
+ * largest values in radians and metres pass. */
+static void test_swapped_units(void **unused) {
+    ph15_config base, cfg;
+    ph15_config_error err;
+    int j;
+    (void)unused;
+    ph15_config_default(&base);
+    for (j = 0; j < 3; ++j) {
+        cfg = base;
+        cfg.q_max[j] = PH15_R(90.0); /* degrees */
+        expect_reject(&cfg, "q_max", "degrees instead of radians", "q_max in degrees");
+        cfg = base;
+        cfg.q_min[j] = PH15_R(-90.0);
+        expect_reject(&cfg, "q_min", "degrees instead of radians", "q_min in degrees");
+        cfg = base;
+        cfg.ws_max[j] = PH15_R(150.0); /* millimetres */
+        expect_reject(&cfg, "ws_max", "millimetres instead of metres", "ws_max in mm");
+        cfg = base;
+        cfg.ws_min[j] = PH15_R(-150.0);
+        expect_reject(&cfg, "ws_min", "millimetres instead of metres", "ws_min in mm");
+    }
+    cfg = base;
+    cfg.coupling_max = PH15_R(55.0);
+    expect_reject(&cfg, "coupling_max", "degrees instead of radians", "coupling in degrees");
+    cfg = base;
+    cfg.coupling_min = PH15_R(-53.0);
+    expect_reject(&cfg, "coupling_min", "degrees instead of radians", "coupling in degrees");
+    cfg = base;
+    cfg.q_plausible_margin = PH15_R(17.0);
+    expect_reject(&cfg, "q_plausible_margin", "degrees instead of radians", "margin in deg");
+    cfg = base;
+    cfg.ref_pos_limit = PH15_R(500.0);
+    expect_reject(&cfg, "ref_pos_limit", "millimetres instead of metres", "ref limit in mm");
+    /* the extremes in SI units are configurations */
+    cfg = base;
+    for (j = 0; j < 3; ++j) {
+        cfg.q_min[j] = PH15_R(-6.28);
+        cfg.q_max[j] = PH15_R(6.28);
+        cfg.ws_min[j] = PH15_R(-2.0);
+        cfg.ws_max[j] = PH15_R(2.0);
+    }
+    cfg.coupling_min = PH15_R(-6.28);
+    cfg.coupling_max = PH15_R(6.28);
+    cfg.ref_pos_limit = PH15_R(2.0);
+    assert_int_equal(ph15_config_validate(&cfg, &err), PH15_OK);
+}
+
 static void test_cross_field(void **unused) {
     ph15_config base, cfg;
     ph15_config_error err;
@@ -537,6 +587,7 @@ int main(void) {
         cmocka_unit_test(test_stiffness_damping_matrices),
         cmocka_unit_test(test_enums_and_counters),
         cmocka_unit_test(test_cross_field),
+        cmocka_unit_test(test_swapped_units),
         cmocka_unit_test(test_derived_overflow),
         cmocka_unit_test(test_null_pointers),
         cmocka_unit_test(test_state_machine),
