@@ -233,6 +233,7 @@ typedef struct counters {
     uint64_t recoveries, ramp_recoveries, hold_recoveries, reset_fail;
     uint64_t fault_ticks, mode_switches, pushes, payload_steps, id_wraps;
     uint64_t flag_sat, flag_rate, flag_dls, flag_wall, flag_ws, flag_gap, flag_handson;
+    uint64_t flag_speed; /* SPEED_LIMIT: braking near a joint limit (row 9) */
     double max_tau[3], max_tau_ndob[3], max_tau_comp[3], max_qd_used[3], max_f_hat;
     double max_qd_true[3], q_true_min[3], q_true_max[3], min_abs_detJ;
     double ctl_q_min[3], ctl_q_max[3], ctl_qd_max[3]; /* plant state, no fault and no injection */
@@ -1284,6 +1285,7 @@ int main(int argc, char **argv) {
             C.flag_ws += (out.flags & PH15_FLAG_WORKSPACE) ? 1u : 0u;
             C.flag_gap += (out.flags & PH15_FLAG_SAMPLE_GAP) ? 1u : 0u;
             C.flag_handson += (out.flags & PH15_FLAG_HANDS_ON) ? 1u : 0u;
+            C.flag_speed += (out.flags & PH15_FLAG_SPEED_LIMIT) ? 1u : 0u;
         } else if (rej) {
             C.reject_cause[out.reject_cause] += 1u;
         }
@@ -1523,8 +1525,10 @@ int main(int argc, char **argv) {
             C.pushes, C.mode_switches, C.payload_steps, C.id_wraps);
     fprintf(jf, " \"flags_ok_cycles\": {\"saturated\": %" PRIu64 ", \"rate_limited\": %" PRIu64
                 ", \"dls\": %" PRIu64 ", \"joint_wall\": %" PRIu64 ", \"workspace\": %" PRIu64
-                ", \"sample_gap\": %" PRIu64 ", \"hands_on\": %" PRIu64 "},\n",
-            C.flag_sat, C.flag_rate, C.flag_dls, C.flag_wall, C.flag_ws, C.flag_gap, C.flag_handson);
+                ", \"sample_gap\": %" PRIu64 ", \"hands_on\": %" PRIu64
+                ", \"speed_limit\": %" PRIu64 "},\n",
+            C.flag_sat, C.flag_rate, C.flag_dls, C.flag_wall, C.flag_ws, C.flag_gap, C.flag_handson,
+            C.flag_speed);
 #define J3(name, v) fprintf(jf, " \"%s\": [%.17g, %.17g, %.17g],\n", name, (v)[0], (v)[1], (v)[2])
     J3("max_abs_tau", C.max_tau);
     J3("max_abs_tau_ndob", C.max_tau_ndob);

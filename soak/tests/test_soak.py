@@ -56,6 +56,16 @@ def test_torque_bounded_and_rate_limited(soak, proof):
                  f"{s['tau_max']}); max per-cycle change {step} N m")
 
 
+def test_limit_guards_act_in_closed_loop(soak, proof):
+    """The joint-limit guards of row 9 are exercised by the soak, not only by the unit tests:
+    the speed limit near the limits (SPEED_LIMIT), the joint walls and the workspace walls
+    each act in accepted cycles while every bound above holds."""
+    f = soak["summary"]["flags_ok_cycles"]
+    assert f["speed_limit"] > 0 and f["joint_wall"] > 0 and f["workspace"] > 0, f
+    proof.record(f"accepted cycles with SPEED_LIMIT {f['speed_limit']}, JOINT_WALL "
+                 f"{f['joint_wall']}, WORKSPACE {f['workspace']} of {STEPS}")
+
+
 def test_observer_and_state_bounded(soak, proof):
     """|tau_NDOB,i| and |tau_comp,i| stay below B_u,i + Y_i V_i (B_u: max|ghat| + max |Shat qd|
     + Y V + tau_max over the plausible box), |qd_used,i| <= V_i = v_max_i + jump_margin_i /
