@@ -153,8 +153,8 @@ def test_libc_subset(name, proof):
 def test_budget_check_enforces_the_issue_targets(proof, tmp_path):
     """size_report.py measures the Cortex-M4F float build against firmware/budgets.toml (the
     issue #6 targets, <= 4 KB .text for model + step and <= 512 B worst stack of ph15_step)
-    and fails the build exactly when a budget is exceeded. The targets themselves are NOT
-    met today (see the proof report line and the issue note); `make firmware` fails for it."""
+    and fails the build exactly when a budget is exceeded. The .text target is NOT met today
+    (see the proof report line and the issue note); `make firmware` fails for it."""
     built()
     cmd = [sys.executable, str(FW / "size_report.py"), "--out", str(OUT), "--budgets"]
     p = subprocess.run(
@@ -184,6 +184,20 @@ def test_budget_check_enforces_the_issue_targets(proof, tmp_path):
         check=False,
     )
     assert p2.returncode == 0, p2.stdout[-2000:]
+
+
+@needs_gcc
+def test_float_step_stack_within_budget(proof):
+    """The worst static stack of ph15_step in the Cortex-M4F float build is within its budget
+    (budgets.toml stack_step, issue #6: 512 B), and its deepest chain ends in the model's own
+    sincos, not in libm (no sinf/cosf/rem_pio2 is linked: forbidden_symbols)."""
+    built()
+    static, chain = target("m4f").stack("ph15_step")
+    proof.record(
+        f"m4f ph15_step: {static} B <= {BUDGETS['m4f']['stack_step']} B; chain {' > '.join(chain)}"
+    )
+    assert static <= BUDGETS["m4f"]["stack_step"], chain
+    assert not any("rem_pio2" in f or f in ("sinf", "cosf") for f in chain), chain
 
 
 @needs_qemu
