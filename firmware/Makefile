@@ -125,7 +125,7 @@ record: $(REC_H)
 $(REC_H): $(FW)/record_inputs.py $(HOST_LIB_DIR)/libph15.so | $(REPLAY)
 	$(HOSTPY) $(FW)/record_inputs.py --header $(REC_H) --npz $(REC_NPZ)
 
-$(REPLAY)/replay_m4f.elf: $(QEMU_SRCS) $(FW)/qemu/semihost.h $(REC_H) $(OUT)/m4f/libph15.a \
+$(REPLAY)/replay_m4f.elf: $(QEMU_SRCS) $(FW)/qemu/semihost.h $(FW)/qemu/replay_common.h $(REC_H) $(OUT)/m4f/libph15.a \
                           $(FW)/examples/cortexm.ld
 	$(CC) $(ARCH_m4f) $(DEFS_m4f) -std=c99 -O2 $(APPWARN) $(INCLUDES) -I$(REPLAY) \
 	  -I$(FW)/qemu -nostartfiles -Wl,--gc-sections -Wl,-T,$(FW)/examples/cortexm.ld \
@@ -155,7 +155,7 @@ COST_SHIFT ?= 10
 COST_ARGS  ?=
 
 define cost_rules
-$(REPLAY)/cost_$(1).elf: $(COST_SRCS) $(FW)/qemu/semihost.h $(REC_H) $(OUT)/$(1)/libph15.a \
+$(REPLAY)/cost_$(1).elf: $(COST_SRCS) $(FW)/qemu/semihost.h $(FW)/qemu/replay_common.h $(REC_H) $(OUT)/$(1)/libph15.a \
                          $(FW)/examples/cortexm.ld
 	$(CC) $(ARCH_$(1)) $(DEFS_$(1)) -std=c99 -O2 $(APPWARN) $(INCLUDES) -I$(REPLAY) \
 	  -I$(FW)/qemu -nostartfiles -Wl,--gc-sections -Wl,-T,$(FW)/examples/cortexm.ld \

@@ -31,6 +31,7 @@
 #include "ph15/ph15.h"
 #include "recorded_inputs.h"
 #include "semihost.h"
+#include "replay_common.h"
 
 #ifdef PH15_USE_FLOAT
 #include "ph15_genf.h"
@@ -122,25 +123,10 @@ static TIMED uint32_t time_dyn(dyn_fn f, dyn_args *a) {
     return ticks_since(t0, SYST_CVR);
 }
 
-static char *put_str(char *p, const char *s) {
-    while (*s != '\0') {
-        *p++ = *s++;
-    }
-    return p;
-}
-
+/* " <v>": a separator, then v in decimal */
 static char *put_dec(char *p, uint32_t v) {
-    char tmp[11];
-    int n = 0;
     *p++ = ' ';
-    do {
-        tmp[n++] = (char)('0' + v % 10u);
-        v /= 10u;
-    } while (v != 0u);
-    while (n > 0) {
-        *p++ = tmp[--n];
-    }
-    return p;
+    return rec_put_dec(p, v);
 }
 
 static char *put_real(char *p, ph15_real v) {
@@ -162,18 +148,12 @@ static void emit(char *line, char *end) {
     semihost_write0(line);
 }
 
-static void copy3(const float in[3], ph15_real out[3]) {
-    out[0] = (ph15_real)in[0];
-    out[1] = (ph15_real)in[1];
-    out[2] = (ph15_real)in[2];
-}
-
 static void calibrate(char *line, const char *name, loop_fn f) {
     static const uint32_t sizes[4] = {CAL_N1, CAL_N2, CAL_N1, CAL_N2};
     int i;
     for (i = 0; i < 4; ++i) {
-        char *p = put_str(line, "CAL ");
-        p = put_str(p, name);
+        char *p = rec_put_str(line, "CAL ");
+        p = rec_put_str(p, name);
         p = put_dec(p, sizes[i]);
         p = put_dec(p, time_loop(f, sizes[i]));
         emit(line, p);
@@ -182,10 +162,8 @@ static void calibrate(char *line, const char *name, loop_fn f) {
 
 int main(void) {
     ph15_config cfg;
-    ph15_config_error err;
     ph15_input in;
     ph15_output out;
-    ph15_real q0[3];
     ph15_status st;
     uint32_t k;
     int i;
@@ -196,34 +174,24 @@ int main(void) {
     SYST_CVR = 0u; /* any write clears the counter; it reloads from RVR */
     SYST_CSR = SYST_ENABLE_CPUCLK;
 
-    ph15_config_default(&cfg);
-    REC_APPLY_CONFIG(&cfg);
-    if (ph15_init(&g_ctl, &cfg, &err) != PH15_OK) {
-        semihost_write0("FAIL: config rejected: ");
-        semihost_write0(err.field);
-        semihost_write0("\n");
-        return 1;
-    }
-    copy3(rec_q0, q0);
-    if (ph15_reset(&g_ctl, q0, 0u) != PH15_OK) {
-        semihost_write0("FAIL: reset\n");
+    if (rec_start(&g_ctl, &cfg) != 0) {
         return 1;
     }
     (void)GEN_LUMP(cfg.p_model, g_dyn.pi);
 
-    p = put_str(line, "BEGIN ");
-    p = put_str(p, ph15_version_string());
-    p = put_str(p, " " COST_SCALAR);
+    p = rec_put_str(line, "BEGIN ");
+    p = rec_put_str(p, ph15_version_string());
+    p = rec_put_str(p, " " COST_SCALAR);
     emit(line, p);
     calibrate(line, "loop2", cost_loop2);
     calibrate(line, "loop5", cost_loop5);
     for (i = 0; i < 2; ++i) {
         memset(&in, 0, sizeof in);
-        p = put_dec(put_str(line, "NULL step"), time_step(cost_null_step, &g_ctl, &in, &out, &st));
+        p = put_dec(rec_put_str(line, "NULL step"), time_step(cost_null_step, &g_ctl, &in, &out, &st));
         emit(line, p);
-        p = put_dec(put_str(line, "NULL trig"), time_trig(cost_null_trig, g_dyn.q));
+        p = put_dec(rec_put_str(line, "NULL trig"), time_trig(cost_null_trig, g_dyn.q));
         emit(line, p);
-        p = put_dec(put_str(line, "NULL dyn"), time_dyn(cost_null_dyn, &g_dyn));
+        p = put_dec(rec_put_str(line, "NULL dyn"), time_dyn(cost_null_dyn, &g_dyn));
         emit(line, p);
     }
 
@@ -231,27 +199,17 @@ int main(void) {
     for (k = 0; k < REC_N; ++k) {
         const rec_row *r = &rec_rows[k];
         uint32_t t_step, t_trig, t_dyn;
-        if (r->mode >= 0 && ph15_set_mode(&g_ctl, r->mode) != PH15_OK) {
-            semihost_write0("FAIL: set_mode\n");
+        if (rec_input(&g_ctl, r, &in) != 0) {
             return 1;
         }
-        in.sample_id = r->sample_id;
-        in.qd_valid = r->qd_valid;
-        in.device_ok = 1;
-        in.dt = (ph15_real)r->dt;
-        copy3(r->q, in.q);
-        copy3(r->qd, in.qd);
-        copy3(r->x_d, in.x_d);
-        copy3(r->xd_d, in.xd_d);
-        copy3(r->xdd_d, in.xdd_d);
         t_step = time_step(ph15_step, &g_ctl, &in, &out, &st);
 
-        copy3(r->q, g_dyn.q);
-        copy3(r->qd, g_dyn.qd);
+        rec_copy3(r->q, g_dyn.q);
+        rec_copy3(r->qd, g_dyn.qd);
         t_trig = time_trig(cost_trig3, g_dyn.q);
         t_dyn = time_dyn(GEN_DYNAMICS, &g_dyn);
 
-        p = put_dec(put_str(line, "K"), k);
+        p = put_dec(rec_put_str(line, "K"), k);
         p = put_dec(p, (uint32_t)st);
         p = put_dec(p, t_step);
         p = put_dec(p, t_trig);
@@ -261,7 +219,7 @@ int main(void) {
         p = put_real(p, out.tau[2]);
         emit(line, p);
     }
-    p = put_dec(put_str(line, "END"), REC_N);
+    p = put_dec(rec_put_str(line, "END"), REC_N);
     emit(line, p);
     return 0;
 }

@@ -18,6 +18,7 @@
 #include "ph15/ph15.h"
 #include "recorded_inputs.h"
 #include "semihost.h"
+#include "replay_common.h"
 
 #define PAINT_WORDS 1024u /* 4 KiB below the caller's stack pointer */
 #define PAINT 0xA5C3E1F7u
@@ -34,19 +35,6 @@ static char *put_hex(char *p, uint32_t v) {
     return p;
 }
 
-static char *put_dec(char *p, uint32_t v) {
-    char tmp[11];
-    int n = 0;
-    do {
-        tmp[n++] = (char)('0' + v % 10u);
-        v /= 10u;
-    } while (v != 0u);
-    while (n > 0) {
-        *p++ = tmp[--n];
-    }
-    return p;
-}
-
 static char *put_reals(char *p, const ph15_real *v, int n) {
     int i;
     for (i = 0; i < n; ++i) {
@@ -58,18 +46,10 @@ static char *put_reals(char *p, const ph15_real *v, int n) {
     return p;
 }
 
-static void copy3f(const float in[3], ph15_real out[3]) {
-    out[0] = (ph15_real)in[0];
-    out[1] = (ph15_real)in[1];
-    out[2] = (ph15_real)in[2];
-}
-
 int main(void) {
     ph15_config cfg;
-    ph15_config_error err;
     ph15_input in;
     ph15_output out;
-    ph15_real q0[3];
     uint32_t k, max_stack = 0u;
     char line[256];
 
@@ -77,17 +57,7 @@ int main(void) {
         semihost_write0("FAIL: library and replay disagree on ph15_real\n");
         return 1;
     }
-    ph15_config_default(&cfg);
-    REC_APPLY_CONFIG(&cfg);
-    if (ph15_init(&g_ctl, &cfg, &err) != PH15_OK) {
-        semihost_write0("FAIL: config rejected: ");
-        semihost_write0(err.field);
-        semihost_write0("\n");
-        return 1;
-    }
-    copy3f(rec_q0, q0);
-    if (ph15_reset(&g_ctl, q0, 0u) != PH15_OK) {
-        semihost_write0("FAIL: reset\n");
+    if (rec_start(&g_ctl, &cfg) != 0) {
         return 1;
     }
     semihost_write0("BEGIN ");
@@ -100,19 +70,9 @@ int main(void) {
         uint32_t sp, w, depth;
         volatile uint32_t *base;
         char *p = line;
-        if (r->mode >= 0 && ph15_set_mode(&g_ctl, r->mode) != PH15_OK) {
-            semihost_write0("FAIL: set_mode\n");
+        if (rec_input(&g_ctl, r, &in) != 0) {
             return 1;
         }
-        in.sample_id = r->sample_id;
-        in.qd_valid = r->qd_valid;
-        in.device_ok = 1;
-        in.dt = (ph15_real)r->dt;
-        copy3f(r->q, in.q);
-        copy3f(r->qd, in.qd);
-        copy3f(r->x_d, in.x_d);
-        copy3f(r->xd_d, in.xd_d);
-        copy3f(r->xdd_d, in.xdd_d);
 
         /* paint the stack below this frame (no interrupts run: nothing else uses it) */
         __asm__ volatile("mov %0, sp" : "=r"(sp));
@@ -128,11 +88,11 @@ int main(void) {
 
         *p++ = 'C';
         *p++ = ' ';
-        p = put_dec(p, k);
+        p = rec_put_dec(p, k);
         *p++ = ' ';
-        p = put_dec(p, (uint32_t)st);
+        p = rec_put_dec(p, (uint32_t)st);
         *p++ = ' ';
-        p = put_dec(p, out.flags);
+        p = rec_put_dec(p, out.flags);
         p = put_reals(p, out.tau, 3);
         p = put_reals(p, out.tau_imp, 3);
         p = put_reals(p, out.tau_ndob, 3);
@@ -146,9 +106,9 @@ int main(void) {
     {
         char *p = line;
         memcpy(p, "STACK ", 6);
-        p = put_dec(p + 6, max_stack);
+        p = rec_put_dec(p + 6, max_stack);
         memcpy(p, "\nEND ", 5);
-        p = put_dec(p + 5, REC_N);
+        p = rec_put_dec(p + 5, REC_N);
         *p++ = '\n';
         *p = '\0';
         semihost_write0(line);
