@@ -86,11 +86,53 @@ static void test_closed_loop_hold(void **unused) {
     }
 }
 
+/* Claim (ph15.h, README): after a PH15_OK step the state's work memory holds that cycle's
+ * model terms (ph15_state.model: the generated dynamics at the sample's q and the velocity
+ * used, bit for bit) and J^-1 (ph15_state.Jinv: J^-1 J = I away from singular poses). */
+static void test_work_memory_holds_the_cycle_terms(void **unused) {
+    static ph15_controller c;
+    ph15_config cfg;
+    ph15_input in;
+    ph15_output out;
+    const ph15_real q0[3] = {(ph15_real)0.1, (ph15_real)0.3, (ph15_real)0.5};
+    int k, i, j;
+    (void)unused;
+    ph15_config_default(&cfg);
+    cfg.reference = PH15_REF_SETPOINT;
+    assert_int_equal(ph15_init(&c, &cfg, NULL), PH15_OK);
+    assert_int_equal(ph15_reset(&c, q0, 0u), PH15_OK);
+    memset(&in, 0, sizeof(in));
+    in.device_ok = 1;
+    for (k = 1; k <= 50; ++k) {
+        ph15_model_terms m;
+        ph15_real I[9];
+        in.sample_id = (uint32_t)k;
+        in.dt = (ph15_real)1e-3;
+        for (i = 0; i < 3; ++i) {
+            in.q[i] = q0[i] + (ph15_real)(1e-4 * k * (i + 1));
+        }
+        assert_int_equal(ph15_step(&c, &in, &out), PH15_OK);
+        assert_int_equal(out.flags & PH15_FLAG_DLS, 0);
+        PH15_GEN_DYNAMICS(in.q, out.qd, c.params.pi_model, m.x, m.J, m.Jdot, m.M, m.S, m.g);
+        assert_memory_equal(&m, &c.state.model, sizeof(m));
+        for (i = 0; i < 3; ++i) {
+            for (j = 0; j < 3; ++j) {
+                I[3 * i + j] = c.state.Jinv[3 * i + 0] * m.J[0 + j] +
+                               c.state.Jinv[3 * i + 1] * m.J[3 + j] +
+                               c.state.Jinv[3 * i + 2] * m.J[6 + j];
+                assert_true(fabs((double)I[3 * i + j] - (i == j ? 1.0 : 0.0)) <
+                            (sizeof(ph15_real) == 4 ? 1e-4 : 1e-12));
+            }
+        }
+    }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_abi),
         cmocka_unit_test(test_default_config_valid),
         cmocka_unit_test(test_closed_loop_hold),
+        cmocka_unit_test(test_work_memory_holds_the_cycle_terms),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
