@@ -54,7 +54,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import platform
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -188,6 +190,13 @@ def param_update(steps: int, seed: int = 1, rate: float = 1e-3, period_us: float
                                       "--param-log", str(log))), "--json", str(Path(td) / "w.json")]
         t0 = time.perf_counter()
         p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        if p.returncode != 0 and "FATAL: ThreadSanitizer" in p.stderr and shutil.which("setarch"):
+            # TSan cannot map its shadow memory under some kernels' high-entropy ASLR
+            # ("unexpected memory mapping"): once more without ASLR, as
+            # runtime/tests/run_tsan_stress.sh does
+            t0 = time.perf_counter()
+            p = subprocess.run(["setarch", platform.machine(), "-R", *cmd], capture_output=True,
+                               text=True, env=env)
         wall = time.perf_counter() - t0
         ok_run = p.returncode == 0 and (Path(td) / "w.json").exists() and \
             "WARNING: ThreadSanitizer" not in p.stderr
