@@ -83,26 +83,22 @@ void ph15_law_eval(const ph15_params *p, const ph15_model_terms *m, const ph15_r
         F[i] = t1[i] + t2[i];
     }
     ph15_mtv(m->J, F, tau); /* J^T F */
-    if (law == PH15_LAW_V1) {
-        ph15_mv(m->Jdot, qd, t1);
+    if (law != PH15_LAW_V3) {
+        /* V1 and V2 share one form with the joint velocity v of the feed-forward terms:
+         * tau += M J^-1 (xdd_d - Jdot v) + S v, v = qd (V1, eq. 3) or v = qd_d = J^-1 xd_d
+         * (V2, eq. 5); one code path keeps the firmware image small */
+        const ph15_real *v = qd;
+        if (law == PH15_LAW_V2) {
+            ph15_mv(Jinv, xd_d, qd_d);
+            v = qd_d;
+        }
+        ph15_mv(m->Jdot, v, t1);
         for (i = 0; i < 3; ++i) {
             a[i] = xdd_d[i] - t1[i];
         }
         ph15_mv(Jinv, a, qdd_d);
         ph15_mv(m->M, qdd_d, t1);
-        ph15_mv(m->S, qd, t2);
-        for (i = 0; i < 3; ++i) {
-            tau[i] += t1[i] + t2[i];
-        }
-    } else if (law == PH15_LAW_V2) {
-        ph15_mv(Jinv, xd_d, qd_d);
-        ph15_mv(m->Jdot, qd_d, t1);
-        for (i = 0; i < 3; ++i) {
-            a[i] = xdd_d[i] - t1[i];
-        }
-        ph15_mv(Jinv, a, qdd_d);
-        ph15_mv(m->M, qdd_d, t1);
-        ph15_mv(m->S, qd_d, t2);
+        ph15_mv(m->S, v, t2);
         for (i = 0; i < 3; ++i) {
             tau[i] += t1[i] + t2[i];
         }
