@@ -131,6 +131,7 @@ CONFIG_FIELDS: Final[dict[str, tuple[str, int]]] = {
     "dt_nominal": ("real", 0),
     "dt_min": ("real", 0),
     "dt_max": ("real", 0),
+    "dt_stall_max": ("real", 0),
     "tau_max": ("real", 3),
     "dtau_max": ("real", 3),
     "q_min": ("real", 3),

@@ -90,6 +90,11 @@ void ph15_config_default(ph15_config *cfg) {
     cfg->dt_nominal = PH15_R(1.0e-3);
     cfg->dt_min = PH15_R(0.5e-3);
     cfg->dt_max = PH15_R(1.5e-3);
+    /* 0.25 s: the stalls of a non-RT host loop (reliability.md (b) row 7 injects 5, 30 and
+     * 100 ms) are credited as the time they took, with margin; at v_max = 10 rad/s the
+     * encoder-jump check then already allows 2.5 rad, most of a joint's range, so a longer
+     * interval could not be checked against anything and stays unknown time (dt_nominal) */
+    cfg->dt_stall_max = PH15_R(0.25);
 
     /* stall torque x capstan ratio (phantom_model.md §5); the continuous rating
      * (0.380, 0.320, 0.320) N m needs a thermal model, which the host must provide */
@@ -328,6 +333,16 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     if (c->ok && cfg->dt_max > PH15_R(0.1)) {
         fail(c, "dt_max", "must be <= 0.1 s");
     }
+    /* >= dt_max: the credit rule of ph15_step.c (dt in (0, dt_stall_max] is elapsed time)
+     * must cover every plausible dt it covered before; <= 1 s: a longer gap is a lost loop
+     * for the host's watchdog, not a stall whose motion the jump check could still bound */
+    if (positive_n(c, "dt_stall_max", &cfg->dt_stall_max, 1) && c->ok) {
+        if (!(cfg->dt_stall_max >= cfg->dt_max)) {
+            fail(c, "dt_stall_max", "must be >= dt_max");
+        } else if (cfg->dt_stall_max > PH15_R(1.0)) {
+            fail(c, "dt_stall_max", "must be <= 1 s");
+        }
+    }
     if (positive_n(c, "qd_filter_cutoff_hz", &cfg->qd_filter_cutoff_hz, 1) &&
         !(cfg->qd_filter_cutoff_hz * cfg->dt_nominal < PH15_R(0.5))) {
         fail(c, "qd_filter_cutoff_hz", "must be below the Nyquist frequency 1/(2 dt_nominal)");
@@ -470,6 +485,22 @@ ph15_status ph15_params_derive(ph15_params *p, const ph15_config *cfg, ph15_conf
         }
     }
     p->qd_filter_tau = PH15_R(1.0) / (PH15_R(6.283185307179586) * cfg->qd_filter_cutoff_hz);
+    /* The torque-rate limit's longest interval (ph15_step.c): what an accepted sample could
+     * be credited before stalls were, its own dt_max plus a tolerated run of rejections of
+     * one kind at dt_max each. A stall's time is credited to the velocity, the jump check,
+     * the observer and the reference, but is no licence for a larger torque step (the
+     * torque was held, not ramped, meanwhile): the per-cycle change stays within
+     * dtau_max * dt_rate_cap, a bound that existed before. */
+    {
+        int32_t run = cfg->max_dt_cycles;
+        if (cfg->max_stale_cycles > run) {
+            run = cfg->max_stale_cycles;
+        }
+        if (cfg->max_invalid_cycles > run) {
+            run = cfg->max_invalid_cycles;
+        }
+        p->dt_rate_cap = cfg->dt_max * (PH15_R(1.0) + (ph15_real)run);
+    }
     p->magic = PH15_PARAMS_MAGIC;
     return PH15_OK;
 }

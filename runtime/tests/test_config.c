@@ -87,6 +87,7 @@ static const real_field k_real_fields[] = {
     RF(handson_dwell_on, 1), RF(handson_dwell_off, 1), RF(handson_baseline_tau, 1),
     RF(dls_det_threshold, 1), RF(dls_lambda_max, 1), RF(qd_filter_cutoff_hz, 1),
     RF(v_max, 3), RF(jump_margin, 3), RF(dt_nominal, 1), RF(dt_min, 1), RF(dt_max, 1),
+    RF(dt_stall_max, 1),
     RF(tau_max, 3), RF(dtau_max, 3), RF(q_min, 3), RF(q_max, 3), RF(coupling_min, 1),
     RF(coupling_max, 1), RF(q_plausible_margin, 1), RF(joint_wall_k, 1), RF(joint_wall_d, 1),
     RF(joint_wall_tau_max, 1), RF(joint_brake_acc, 1), RF(joint_brake_d, 1), RF(ws_min, 3), RF(ws_max, 3), RF(ws_wall_k, 1),
@@ -154,7 +155,8 @@ static const sign_case k_sign_cases[] = {
     SC(handson_on_N, 1, 1), SC(handson_off_N, 1, 0), SC(handson_dwell_on, 1, 0),
     SC(handson_dwell_off, 1, 0), SC(handson_baseline_tau, 1, 1), SC(dls_det_threshold, 1, 1),
     SC(dls_lambda_max, 1, 1), SC(v_max, 3, 1), SC(jump_margin, 3, 0), SC(dt_nominal, 1, 1),
-    SC(dt_min, 1, 1), SC(dt_max, 1, 1), SC(qd_filter_cutoff_hz, 1, 1), SC(tau_max, 3, 1),
+    SC(dt_min, 1, 1), SC(dt_max, 1, 1), SC(dt_stall_max, 1, 1), SC(qd_filter_cutoff_hz, 1, 1),
+    SC(tau_max, 3, 1),
     SC(dtau_max, 3, 1), SC(q_plausible_margin, 1, 0), SC(joint_wall_k, 1, 0),
     SC(joint_wall_d, 1, 0), SC(joint_wall_tau_max, 1, 0), SC(joint_brake_acc, 1, 1),
     SC(joint_brake_d, 1, 0), SC(ws_wall_k, 1, 0),
@@ -451,6 +453,76 @@ static void test_cross_field(void **unused) {
     }
 }
 
+/* Claim: dt_stall_max (the longest rejected dt credited as elapsed time) is refused naming
+ * the field when NaN, +-Inf, 0, negative, below dt_max (the plausible dts it must cover)
+ * or above 1 s; the bounds themselves (= dt_max, = 1 s) are configurations. */
+static void test_dt_stall_max(void **unused) {
+    const ph15_real nonfinite[3] = {t_qnan(), t_inf(), -t_inf()};
+    ph15_config base, cfg;
+    ph15_config_error err;
+    int b;
+    (void)unused;
+    ph15_config_default(&base);
+    for (b = 0; b < 3; ++b) {
+        cfg = base;
+        cfg.dt_stall_max = nonfinite[b];
+        expect_reject(&cfg, "dt_stall_max", "not finite", "dt_stall_max non-finite");
+    }
+    cfg = base;
+    cfg.dt_stall_max = PH15_R(0.0);
+    expect_reject(&cfg, "dt_stall_max", "must be > 0", "dt_stall_max = 0");
+    cfg.dt_stall_max = -PH15_R(0.1);
+    expect_reject(&cfg, "dt_stall_max", "must be > 0", "dt_stall_max < 0");
+    cfg = base;
+#ifdef PH15_USE_FLOAT
+    cfg.dt_stall_max = nextafterf(cfg.dt_max, 0.0f);
+#else
+    cfg.dt_stall_max = nextafter(cfg.dt_max, 0.0);
+#endif
+    expect_reject(&cfg, "dt_stall_max", "must be >= dt_max", "dt_stall_max just below dt_max");
+    cfg.dt_stall_max = cfg.dt_min;
+    expect_reject(&cfg, "dt_stall_max", "must be >= dt_max", "dt_stall_max = dt_min");
+    cfg.dt_stall_max = cfg.dt_max;
+    assert_int_equal(ph15_config_validate(&cfg, &err), PH15_OK);
+#ifdef PH15_USE_FLOAT
+    cfg.dt_stall_max = nextafterf(1.0f, 2.0f);
+#else
+    cfg.dt_stall_max = nextafter(1.0, 2.0);
+#endif
+    expect_reject(&cfg, "dt_stall_max", "<= 1 s", "dt_stall_max just above 1 s");
+    cfg.dt_stall_max = PH15_R(250.0); /* milliseconds given for seconds */
+    expect_reject(&cfg, "dt_stall_max", "<= 1 s", "dt_stall_max = 250 (ms?)");
+    cfg.dt_stall_max = PH15_R(1.0);
+    assert_int_equal(ph15_config_validate(&cfg, &err), PH15_OK);
+}
+
+/* Claim: ph15_init derives the torque-rate limit's interval cap as dt_max (1 + the longest
+ * tolerated rejection run), whichever of max_dt_cycles, max_stale_cycles and
+ * max_invalid_cycles is the largest (each counter in turn, and all 0), never below one
+ * dt_max. */
+static void test_rate_cap_derived(void **unused) {
+    static const int32_t runs[4][3] = {{3, 2, 1}, {0, 7, 1}, {2, 0, 9}, {0, 0, 0}};
+    ph15_config cfg;
+    int k;
+    (void)unused;
+    for (k = 0; k < 4; ++k) {
+        int32_t longest = 0;
+        int i;
+        ph15_config_default(&cfg);
+        cfg.max_dt_cycles = runs[k][0];
+        cfg.max_stale_cycles = runs[k][1];
+        cfg.max_invalid_cycles = runs[k][2];
+        for (i = 0; i < 3; ++i) {
+            longest = runs[k][i] > longest ? runs[k][i] : longest;
+        }
+        assert_int_equal(ph15_init(&g_c, &cfg, NULL), PH15_OK);
+        assert_true(fabs((double)g_c.params.dt_rate_cap -
+                         (double)cfg.dt_max * (1.0 + (double)longest)) <=
+                    4.0 * T_EPS * (double)g_c.params.dt_rate_cap);
+        assert_true(g_c.params.dt_rate_cap >= cfg.dt_max);
+    }
+}
+
 /* Claim: values that are finite but overflow the derived constants are rejected by BOTH
  * ph15_config_validate and ph15_init (the header promises the same checks): link lengths
  * whose squares overflow the lumped parameters, and L = Y / Mhat overflowing. */
@@ -587,6 +659,8 @@ int main(void) {
         cmocka_unit_test(test_stiffness_damping_matrices),
         cmocka_unit_test(test_enums_and_counters),
         cmocka_unit_test(test_cross_field),
+        cmocka_unit_test(test_dt_stall_max),
+        cmocka_unit_test(test_rate_cap_derived),
         cmocka_unit_test(test_swapped_units),
         cmocka_unit_test(test_derived_overflow),
         cmocka_unit_test(test_null_pointers),

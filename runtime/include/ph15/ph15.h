@@ -51,7 +51,7 @@ extern "C" {
 #define PH15_VERSION_MINOR 1
 #define PH15_VERSION_PATCH 0
 /** Bumped whenever a public struct's layout or an enum value changes. */
-#define PH15_ABI_VERSION 3u
+#define PH15_ABI_VERSION 4u
 
 #ifdef PH15_USE_FLOAT
 typedef float ph15_real;
@@ -197,6 +197,10 @@ typedef struct ph15_config {
     ph15_real dt_nominal;         /**< [s] servo period (1e-3) */
     ph15_real dt_min;             /**< [s] smallest accepted dt */
     ph15_real dt_max;             /**< [s] largest accepted dt */
+    ph15_real dt_stall_max;       /**< [s] longest rejected dt credited as elapsed time: a
+                                       sample with dt in (dt_max, dt_stall_max] (a host
+                                       stall) is rejected, and its dt joins the next
+                                       accepted interval; beyond it, dt_nominal (0.25) */
 
     /* safety */
     ph15_real tau_max[3];        /**< per-joint torque limit [N m] (1.5A peak: 1.716, 1.445, 1.445) */
@@ -314,6 +318,9 @@ typedef struct ph15_params {
     ph15_real pi_model[PH15_NPI]; /**< lumped parameters of p_model (ph15_gen_lump) */
     ph15_real ndob_L[3];          /**< L = Y Mhat^-1 [1/s] */
     ph15_real qd_filter_tau;      /**< 1 / (2 pi f_c) [s] */
+    ph15_real dt_rate_cap;        /**< [s] longest interval the torque-rate limit is given:
+                                       dt_max (1 + the largest of max_dt_cycles,
+                                       max_stale_cycles, max_invalid_cycles) */
     uint32_t magic;               /**< set by ph15_init() */
 } ph15_params;
 

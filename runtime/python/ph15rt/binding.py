@@ -72,7 +72,7 @@ __all__ = [
 # --------------------------------------------------------------------------------------
 
 #: PH15_ABI_VERSION this binding was written for.
-ABI_VERSION = 3
+ABI_VERSION = 4
 #: PH15_NP, PH15_NPI (ph15_gen_params.h), PH15_RECORD_LEN (ph15.h).
 NP = 49
 NPI = 22
@@ -223,6 +223,7 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("dt_nominal", R, None),
         ("dt_min", R, None),
         ("dt_max", R, None),
+        ("dt_stall_max", R, None),
         ("tau_max", R, "3"),
         ("dtau_max", R, "3"),
         ("q_min", R, "3"),
@@ -311,6 +312,7 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("pi_model", R, "PH15_NPI"),
         ("ndob_L", R, "3"),
         ("qd_filter_tau", R, None),
+        ("dt_rate_cap", R, None),
         ("magic", U32, None),
     ),
     "ph15_state": (
