@@ -35,8 +35,10 @@
  *
  * Every cycle is checked here (counts in the JSON summary; soak/tests/test_soak.py
  * asserts them): every real of ph15_output finite; |tau_i| <= tau_max_i; |tau - tau_prev|
- * <= dtau_max dt_eff (dt_eff = in.dt + dt_pending for a usable sample, dt_nominal
- * otherwise); a rejected sample holds the previous torque bit for bit; a RAMP reaction
+ * <= dtau_max dt_eff (dt_eff = in.dt + dt_pending for a usable sample, else the time the
+ * runtime credits the sample with: in.dt if finite and in (0, dt_stall_max], else
+ * dt_nominal; at most dt_max (1 + the largest max_*_cycles), the rate limit's cap); a
+ * rejected sample holds the previous torque bit for bit; a RAMP reaction
  * never grows |tau_i| nor changes its sign; each injection's outcome cycle by cycle (the
  * expected status and cause, detection and latch latency); every latched fault's record
  * (ph15_record_copy) equals the soak's own log of the last min(50, cycles since reset)
@@ -806,6 +808,8 @@ static void start_injection(injection *inj, int type, rng *r, const ph15_config 
         inj->cause = PH15_CAUSE_DT;
         inj->value = stall[pick(r, 3)];
         inj->len = 4; /* the stalled sample + 3 release cycles */
+        /* 1: the runtime credits the stall as the time it took (dt <= dt_stall_max) */
+        inj->n_old = inj->value <= cfg->dt_stall_max;
         break;
     }
     case INJ_SEU:
@@ -856,6 +860,22 @@ static void finish_injection(const injection *inj, int first_bad, int32_t fault_
     }
 }
 
+/* The time the runtime credits a sample it does not use with (ph15_step.c reject(),
+ * fault_reaction()), written out here from the documented rule: in.dt if finite and in
+ * (0, dt_stall_max] (a stall: the held torque acted that long), else dt_nominal. */
+static double held_interval(const ph15_config *cfg, double dt) {
+    return (isfinite(dt) && dt > 0.0 && dt <= cfg->dt_stall_max) ? dt : cfg->dt_nominal;
+}
+
+/* The longest interval the runtime's torque-rate limit is given (ph15.h, ph15_params
+ * dt_rate_cap), from the config: dt_max (1 + the largest tolerated rejection run). */
+static double rate_cap(const ph15_config *cfg) {
+    int32_t run = cfg->max_dt_cycles;
+    run = cfg->max_stale_cycles > run ? cfg->max_stale_cycles : run;
+    run = cfg->max_invalid_cycles > run ? cfg->max_invalid_cycles : run;
+    return cfg->dt_max * (1.0 + (double)run);
+}
+
 /* Is (st, cause) what injection cycle i of inj must give? */
 static int outcome_ok(const injection *inj, int i, ph15_status st, const ph15_output *out) {
     const int rej = st == PH15_REJECTED, flt = st == PH15_FAULTED;
@@ -875,6 +895,13 @@ static int outcome_ok(const injection *inj, int i, ph15_status st, const ph15_ou
         if (i == 1) {
             return rej && out->reject_cause == PH15_CAUSE_DT;
         }
+        if (inj->n_old) {
+            /* credited stall: the next sample sees the arm's motion over the true interval,
+             * within the jump bound v_max dt: fresh torque at once, no encoder_jump */
+            return st == PH15_OK;
+        }
+        /* a stall beyond dt_stall_max is credited one period: the motion may exceed the
+         * jump bound */
         return st == PH15_OK || (rej && out->reject_cause == PH15_CAUSE_ENCODER_JUMP) ||
                (flt && out->fault == PH15_CAUSE_ENCODER_JUMP);
     case INJ_PAYLOAD:
@@ -1183,7 +1210,8 @@ int main(int argc, char **argv) {
         /* step --------------------------------------------------------------------------- */
         pending = (double)ctl.state.dt_pending;
         valid = ph15_check_input(&ctl.params, &ctl.state, &in) == PH15_CAUSE_NONE;
-        dt_eff = valid ? in.dt + pending : (double)ctl.params.cfg.dt_nominal;
+        dt_eff = valid ? in.dt + pending : held_interval(&ctl.params.cfg, in.dt);
+        dt_eff = fmin(dt_eff, rate_cap(&ctl.params.cfg));
         prev_out = out;
         if (o.trig_floor) {
             g_sink += soak_trig_floor(in.q);

@@ -8,8 +8,10 @@
  *   P2  for those statuses out->tau is finite and |tau_i| <= tau_max_i;
  *   P3  per-cycle change |tau_i - tau_prev_i| <= dtau_max_i * dt, where dt is the time since
  *       the previous torque change: the sum of the sample intervals of the cycles since then
- *       (each cycle's interval = in.dt when finite and in (0, dt_max], else dt_nominal - the
- *       rule ph15_step.c's reject() applies to the time of a held torque). That is the
+ *       (each cycle's interval = in.dt when finite and in (0, dt_stall_max], else dt_nominal
+ *       - the rule ph15_step.c's reject() applies to the time of a held torque), but at most
+ *       dt_max (1 + the largest of max_dt/stale/invalid_cycles): a stall's credited time
+ *       allows no larger step than a tolerated run of rejections could before. That is the
  *       STRICT rule (environment PH15_FUZZ_STRICT_RATE=1). By default a FAULTED cycle is
  *       allowed what ph15_step.c's fault_reaction() grants today: max(interval, dt_nominal)
  *       plus the time held by the rejections before the fault (see fuzz/RESULTS.md, finding
@@ -66,8 +68,18 @@ typedef struct fz_drv {
 } fz_drv;
 
 static inline double fz_credit(const ph15_config *cfg, double dt) {
-    return (isfinite(dt) && dt > 0.0 && dt <= (double)cfg->dt_max) ? dt
-                                                                     : (double)cfg->dt_nominal;
+    return (isfinite(dt) && dt > 0.0 && dt <= (double)cfg->dt_stall_max)
+               ? dt
+               : (double)cfg->dt_nominal;
+}
+
+/* P3's cap on the interval of one torque change (computed here from the config, not read
+ * from ph15_params.dt_rate_cap) */
+static inline double fz_rate_cap(const ph15_config *cfg) {
+    int32_t run = cfg->max_dt_cycles;
+    run = cfg->max_stale_cycles > run ? cfg->max_stale_cycles : run;
+    run = cfg->max_invalid_cycles > run ? cfg->max_invalid_cycles : run;
+    return (double)cfg->dt_max * (1.0 + (double)run);
 }
 
 static inline void fz_drv_reset_oracle(fz_drv *d) {
@@ -112,9 +124,11 @@ static inline void fz_check_step(fz_drv *d, const ph15_input *in, ph15_status st
     } else {
         const double nominal = (double)cfg->dt_nominal;
         const double c_in = fz_credit(cfg, (double)in->dt);
-        const double allowed = (st == PH15_FAULTED && !d->strict_rate)
-                                   ? (c_in > nominal ? c_in : nominal) + d->held
-                                   : credit;
+        const double cap = fz_rate_cap(cfg);
+        const double uncapped = (st == PH15_FAULTED && !d->strict_rate)
+                                    ? (c_in > nominal ? c_in : nominal) + d->held
+                                    : credit;
+        const double allowed = uncapped < cap ? uncapped : cap;
         for (i = 0; i < 3; ++i) {
             const double step = (double)cfg->dtau_max[i] * allowed;
             const double dtau = fabs((double)out->tau[i] - d->tau_prev[i]);

@@ -66,17 +66,27 @@ static void velocity(const ph15_params *p, ph15_state *s, const ph15_input *in,
     }
 }
 
+/* The time a sample that is not used (rejected, or unusable while a fault is latched) is
+ * credited with: the held torque acted until the next sample, so this joins the next
+ * accepted interval (dt_pending). Its own dt when finite and in (0, dt_stall_max]: up to
+ * dt_max a plausible period, beyond it the measured time of a host stall (when a stall
+ * was credited as one period, the next sample saw the arm's motion over the stall as if in
+ * ~2 ms: a velocity estimate 15-50x too large and a spurious encoder_jump latch,
+ * soak/RESULTS.md). A non-finite, non-positive or longer dt is unknown time: the nominal
+ * period. */
+static ph15_real held_interval(const ph15_config *cfg, ph15_real dt) {
+    return (ph15_finite(dt) && dt > PH15_R(0.0) && dt <= cfg->dt_stall_max) ? dt
+                                                                              : cfg->dt_nominal;
+}
+
 /* The latched fault's reaction. valid: this cycle's sample passed the checks. */
 PH15_NOINLINE static ph15_status fault_reaction(const ph15_params *p, ph15_state *s,
                                                 const ph15_input *in, int valid,
                                                 ph15_output *out) {
     const ph15_config *cfg = &p->cfg;
-    /* this sample's interval: its dt when valid or at least plausible (the rule reject()
-     * applies to held time), else the nominal period */
-    const ph15_real dt_in = (valid || (ph15_finite(in->dt) && in->dt > PH15_R(0.0) &&
-                                       in->dt <= cfg->dt_max))
-                                ? in->dt
-                                : cfg->dt_nominal;
+    /* this sample's interval: its dt when valid, else the rule reject() applies to held
+     * time (a stall while faulted is credited as the time it took) */
+    const ph15_real dt_in = valid ? in->dt : held_interval(cfg, in->dt);
     /* time since the last accepted q (velocity, jump check); the torque may have changed in
      * the previous call, so the rate limit gets only this sample's interval (fuzz/RESULTS.md
      * finding F1: crediting dt_pending there too counted held time twice) */
@@ -126,7 +136,8 @@ PH15_NOINLINE static ph15_status fault_reaction(const ph15_params *p, ph15_state
         }
     }
     ph15_copy3(target, tau);
-    ph15_limit_torque(p, s->tau_prev, dt_in, tau, &flags);
+    /* a stall's credited time is no licence for a larger step: at most dt_rate_cap */
+    ph15_limit_torque(p, s->tau_prev, ph15_min(dt_in, p->dt_rate_cap), tau, &flags);
     ph15_copy3(tau, s->tau_prev);
     memset(out, 0, sizeof(*out));
     ph15_copy3(tau, out->tau);
@@ -171,11 +182,7 @@ static ph15_status reject(const ph15_params *p, ph15_state *s, const ph15_input 
         return latched_reaction(p, s, in, is_reference_cause(cause), out);
     }
     /* the held torque keeps acting: its time joins the next accepted interval */
-    if (ph15_finite(in->dt) && in->dt > PH15_R(0.0) && in->dt <= cfg->dt_max) {
-        s->dt_pending += in->dt;
-    } else {
-        s->dt_pending += cfg->dt_nominal;
-    }
+    s->dt_pending += held_interval(cfg, in->dt);
     memset(out, 0, sizeof(*out));
     ph15_copy3(s->tau_prev, out->tau);
     out->reject_cause = cause;
@@ -273,7 +280,8 @@ PH15_NOINLINE static int32_t run_cycle(const ph15_params *p, ph15_state *s,
         return ph15_finite(probe) ? PH15_CAUSE_ENCODER_FROZEN : PH15_CAUSE_NUMERIC;
     }
 
-    ph15_limit_torque(p, s->tau_prev, dt, tau, &flags);
+    /* the true interval above, but at most dt_rate_cap for the rate limit (ph15_params) */
+    ph15_limit_torque(p, s->tau_prev, ph15_min(dt, p->dt_rate_cap), tau, &flags);
     ph15_ndob_input(p, s, m, out->qd, tau);
     for (i = 0; i < 3; ++i) {
         s->g_hold[i] = cfg->gravity_off ? PH15_R(0.0) : m->g[i];

@@ -90,10 +90,35 @@ static ph15_status tick_injected(sim *s, int tgt, int j, ph15_real v) {
 
 static const ph15_config *cfg_of(const sim *s) { return &s->c.params.cfg; }
 
+/* The time the runtime credits a sample it does not use with (ph15.h dt_pending), written
+ * out from the documented rule: its dt when finite and in (0, dt_stall_max] (up to dt_max a
+ * plausible period, beyond it a host stall), else the nominal period. */
+static double held_interval(const ph15_config *cfg, ph15_real dt) {
+    return (isfinite(dt) && dt > PH15_R(0.0) && dt <= cfg->dt_stall_max) ? (double)dt
+                                                                          : (double)cfg->dt_nominal;
+}
+
+/* The longest interval the torque-rate limit is given (ph15.h, ph15_params.dt_rate_cap),
+ * from the config: dt_max (1 + the largest of the three tolerated rejection runs). */
+static double rate_cap(const ph15_config *cfg) {
+    int32_t run = cfg->max_dt_cycles;
+    run = cfg->max_stale_cycles > run ? cfg->max_stale_cycles : run;
+    run = cfg->max_invalid_cycles > run ? cfg->max_invalid_cycles : run;
+    return (double)cfg->dt_max * (1.0 + (double)run);
+}
+
+/* The fault path's rate interval for a sample (ph15_step.c fault_reaction): its dt when
+ * valid, else the credit rule above; at most the cap. */
+static double fault_rate_dt(const ph15_config *cfg, const ph15_input *in, int valid) {
+    const double dt = valid ? (double)in->dt : held_interval(cfg, in->dt);
+    return dt < rate_cap(cfg) ? dt : rate_cap(cfg);
+}
+
 /* One bad sample: R-REJECT. The previous torque is held bit for bit, the cause is
  * reported, the rejection is counted, no fault latches, the next good sample is used. */
 static void expect_single_reject(const sim *warm, int tgt, int j, ph15_real v, int32_t cause) {
     ph15_real held[3];
+    double interval;
     uint32_t rejected0;
     ph15_status st;
     S = *warm;
@@ -111,9 +136,14 @@ static void expect_single_reject(const sim *warm, int tgt, int j, ph15_real v, i
     assert_int_equal(S.out.rejected, rejected0 + 1u);
     assert_int_equal(S.c.state.rejected, rejected0 + 1u);
     assert_true(t_output_finite(&S.out));
+    /* the next sample's interval: its own period plus the rejected sample's credited time
+     * (a dt reported in (dt_max, dt_stall_max] is trusted as a stall), rate limited over at
+     * most dt_rate_cap */
+    interval = (double)T_DT + held_interval(cfg_of(&S), S.in.dt);
+    interval = interval < rate_cap(cfg_of(&S)) ? interval : rate_cap(cfg_of(&S));
     assert_int_equal(sim_tick(&S), PH15_OK);
     assert_true(t_output_finite(&S.out));
-    assert_true(t_rate_ok(cfg_of(&S), held, S.out.tau, 2.0 * (double)T_DT));
+    assert_true(t_rate_ok(cfg_of(&S), held, S.out.tau, interval));
 }
 
 /* The fault record: ph15_record_copy returns the last <= 50 cycles oldest first, equal
@@ -177,8 +207,12 @@ static int expect_latch(sim *s, int tgt, int j, ph15_real v, int32_t cause, int 
                             ph15_cause_name(s->out.fault), ph15_cause_name(cause));
                 fail();
             }
-            /* the reaction starts from the held torque, within one rate-limit step */
-            assert_true(t_rate_ok(cfg_of(s), held, s->out.tau, (double)cfg_of(s)->dt_nominal));
+            /* the reaction starts from the held torque, within one rate-limit step over the
+             * latching sample's interval (a reference fault's sample is valid) */
+            assert_true(t_rate_ok(cfg_of(s), held, s->out.tau,
+                                  fault_rate_dt(cfg_of(s), &s->in,
+                                                cause == PH15_CAUSE_REF_NONFINITE ||
+                                                    cause == PH15_CAUSE_REF_RANGE)));
             check_record_at_fault(s, s->n_log - 1u);
             return n;
         }
@@ -224,12 +258,10 @@ static void check_reaction(sim *s, int tgt, int j, ph15_real v, int cycles) {
                     c_in == PH15_CAUSE_REF_RANGE;
         }
         /* the fault path limits the rate over this sample's own interval: its dt when
-         * valid or at least plausible (finite, > 0, <= dt_max), else the nominal period
-         * (fuzz finding F1: held time is not credited twice) */
-        dt_eff = (valid || (isfinite(s->in.dt) && s->in.dt > PH15_R(0.0) &&
-                            s->in.dt <= cfg->dt_max))
-                     ? (double)s->in.dt
-                     : (double)cfg->dt_nominal;
+         * valid, else the credit of held time (its dt if finite and in (0, dt_stall_max],
+         * else the nominal period), at most the cap (fuzz finding F1: held time is not
+         * credited twice) */
+        dt_eff = fault_rate_dt(cfg, &s->in, valid);
         ph15_copy3(s->c.state.g_hold, g_last);
         st = sim_commit(s);
         assert_int_equal(st, PH15_FAULTED);
@@ -925,13 +957,98 @@ static void test_row07_dt_rejected(void **unused) {
                   (int)cfg->max_dt_cycles + 1);
 }
 
+/* --- stalls of the host loop ---------------------------------------------------- */
+
+/* What the test knows about the last used sample before a stall. */
+typedef struct stall_obs {
+    ph15_real q_last[3];    /* q of the last sample before the stall */
+    ph15_real held[3];      /* the torque output for it (held over the stall) */
+    ph15_real qd_before[3]; /* the velocity the controller used for it */
+    double elapsed;         /* true time from it to the sample after the stalled one [s] */
+} stall_obs;
+
+/* The loop thread stalls after the last tick: the plant moves on under the held torque for
+ * the rest of the stall, then the late sample arrives with dt = stall (its commit advances
+ * the plant by one more period, to the next sample). The last tick's period was T_DT. */
+static ph15_status stall_tick(sim *s, ph15_real stall, stall_obs *o) {
+    assert_true(s->dt == T_DT);
+    ph15_copy3(s->in.q, o->q_last);
+    ph15_copy3(s->out.tau, o->held);
+    ph15_copy3(s->out.qd, o->qd_before);
+    plant_advance(&s->pl, s->out.tau, stall - T_DT);
+    s->t += stall - T_DT;
+    sim_prepare(s);
+    s->in.dt = stall;
+    /* the last sample's period, the rest of the stall, the stalled sample's period */
+    o->elapsed = (double)T_DT + (double)(stall - T_DT) + (double)T_DT;
+    return sim_commit(s);
+}
+
+/* The largest margin by which the motion since the stall's last sample exceeds the jump
+ * bound v_max dt + jump_margin for the interval dt (> 0: a jump over that interval). */
+static double jump_excess(const sim *s, const stall_obs *o, double dt) {
+    const ph15_config *cfg = cfg_of(s);
+    double worst = -HUGE_VAL;
+    int i;
+    for (i = 0; i < 3; ++i) {
+        const double e = fabs((double)s->in.q[i] - (double)o->q_last[i]) -
+                         ((double)cfg->v_max[i] * dt + (double)cfg->jump_margin[i]);
+        worst = e > worst ? e : worst;
+    }
+    return worst;
+}
+
+/* The velocity used for the first sample after a credited stall (s->out.qd, encoder
+ * exact) against the plant's true average velocity over the true interval, v_avg =
+ * (q - q_last) / elapsed. The built-in filter (ph15_config_default: first-order low-pass
+ * of the backward difference, time constant tau = 1 / (2 pi f_c)) moves from its previous
+ * value toward the difference over the credited interval T by alpha = T / (tau + T); with
+ * the true interval credited, |qd - v_avg| <= (1 - alpha) |qd_before - v_avg| (3 % of the
+ * pre-stall deviation at 100 ms, 35 % at 5 ms), plus rounding (64 ulps of the terms).
+ * Returns max_i |qd_i / v_avg_i - 1| over joints moving faster than 0.01 rad/s (-1 if none),
+ * for the report. */
+static double check_stall_velocity(const sim *s, const stall_obs *o) {
+    const ph15_config *cfg = cfg_of(s);
+    const double tau = 1.0 / (6.283185307179586 * (double)cfg->qd_filter_cutoff_hz);
+    const double T = o->elapsed;
+    const double alpha = T / (tau + T);
+    double worst = -1.0;
+    int i;
+    for (i = 0; i < 3; ++i) {
+        assert_true(s->enc_res[i] == PH15_R(0.0)); /* the sample is the plant's q */
+    }
+    assert_true(t_finite3(s->out.qd));
+    for (i = 0; i < 3; ++i) {
+        const double v_avg = ((double)s->in.q[i] - (double)o->q_last[i]) / T;
+        const double qd = (double)s->out.qd[i], qd0 = (double)o->qd_before[i];
+        const double slack = 64.0 * T_EPS *
+                             (fabs(v_avg) + fabs(qd0) + fabs((double)s->in.q[i]) / T);
+        const double tol = (1.0 - alpha) * fabs(qd0 - v_avg) + slack;
+        if (!(fabs(qd - v_avg) <= tol)) {
+            print_error("joint %d after a %.0f ms interval: qd %.9g, true average %.9g, "
+                        "before %.9g: |error| %.3g > %.3g\n",
+                        i, 1e3 * T, qd, v_avg, qd0, fabs(qd - v_avg), tol);
+            fail();
+        }
+        if (fabs(v_avg) > 0.01) {
+            const double r = fabs(qd / v_avg - 1.0);
+            worst = r > worst ? r : worst;
+        }
+    }
+    return worst;
+}
+
 /* Claim (row 7): +-200 us jitter is accepted: 1000 cycles alternating 0.8/1.2 ms, 2000
  * cycles uniformly random in [0.8, 1.2] ms (fixed-seed LCG) and the exact bounds dt_min,
  * dt_max, with the plant integrated over the true intervals: all PH15_OK, nothing
  * counted. After a 5, 30 or 100 ms stall of the loop thread (plant moving on under the
- * last torque), the late sample is rejected (dt) and the next one is used at once: no
- * stale command is applied beyond one cycle (the watchdog during the stall itself is the
- * host's; not in this library). */
+ * last torque), at rest and on the 1 Hz circle, the late sample is rejected (dt, counted)
+ * with the torque held and its dt credited as the time the held torque acted
+ * (dt <= dt_stall_max); the next sample is used at once (no encoder_jump: the jump check
+ * and the velocity see the true interval), its filtered velocity is the filter's response
+ * to the true average velocity over the stall (check_stall_velocity), and the torque moves
+ * by at most dtau_max * dt_rate_cap (the stall is no licence for a larger step). The
+ * watchdog during the stall itself is the host's; not in this library. */
 static void test_row07_dt_jitter_and_stall(void **unused) {
     const ph15_config *cfg = cfg_of(&g_warm);
     static const ph15_real stalls[3] = {PH15_R(5e-3), PH15_R(30e-3), PH15_R(100e-3)};
@@ -958,9 +1075,10 @@ static void test_row07_dt_jitter_and_stall(void **unused) {
     for (k = 0; k < 6; ++k) {
         const ph15_real stall = stalls[k % 3];
         const int moving = k >= 3;
-        ph15_real held[3];
-        uint32_t cycles0;
-        int n, fresh = 0;
+        stall_obs o;
+        uint32_t cycles0, dt_rej0;
+        double excess_1ms, v_err, dtau = 0.0;
+        int i;
         S = g_warm;
         if (!moving) {
             S.ref_R = PH15_R(0.0);
@@ -969,38 +1087,215 @@ static void test_row07_dt_jitter_and_stall(void **unused) {
             S.x0[2] = S.out.x[2];
             assert_int_equal(sim_run(&S, 2000), 0);
         }
-        ph15_copy3(S.out.tau, held);
         cycles0 = S.out.cycles;
-        plant_advance(&S.pl, S.out.tau, stall - T_DT); /* the last torque acts meanwhile */
-        S.t += stall - T_DT;
-        sim_prepare(&S);
-        S.in.dt = stall;
-        assert_int_equal(sim_commit(&S), PH15_REJECTED);
+        dt_rej0 = S.out.dt_rejected;
+        assert_true(S.c.state.dt_pending == PH15_R(0.0));
+        assert_int_equal(stall_tick(&S, stall, &o), PH15_REJECTED);
         assert_int_equal(S.out.reject_cause, PH15_CAUSE_DT);
-        assert_true(t_bits_equal3(S.out.tau, held));
-        /* within max_invalid_cycles + 1 further samples: a fresh torque, or a latched fault */
-        for (n = 1; n <= cfg->max_invalid_cycles + 1; ++n) {
-            const ph15_status st = sim_tick(&S);
-            assert_true(t_rate_ok(cfg, S.prev.tau, S.out.tau, 2.0 * (double)T_DT));
-            if (st == PH15_OK) {
-                assert_int_equal(S.out.cycles, cycles0 + 1u);
-                fresh = 1;
-                break;
-            }
-            if (st == PH15_FAULTED) {
-                break;
-            }
-            assert_int_equal(st, PH15_REJECTED);
+        assert_int_equal(S.out.dt_rejected, dt_rej0 + 1u);
+        assert_int_equal(S.c.state.dt_run, 1);
+        assert_true(t_bits_equal3(S.out.tau, o.held));
+        assert_true(S.c.state.dt_pending == stall); /* credited as the time it took */
+        /* the next sample: used at once, over the true interval */
+        assert_int_equal(sim_tick(&S), PH15_OK);
+        assert_int_equal(S.out.cycles, cycles0 + 1u);
+        assert_true(t_output_finite(&S.out));
+        v_err = check_stall_velocity(&S, &o);
+        assert_true(t_rate_ok(cfg, o.held, S.out.tau, rate_cap(cfg)));
+        for (i = 0; i < 3; ++i) {
+            const double d = fabs((double)S.out.tau[i] - (double)o.held[i]) /
+                             ((double)cfg->dtau_max[i] * rate_cap(cfg));
+            dtau = d > dtau ? d : dtau;
         }
-        assert_true(fresh || S.out.fault != PH15_CAUSE_NONE);
-        if (!moving) {
-            assert_true(fresh); /* at rest the arm has not moved: resume at once */
+        /* would the former 1 ms credit (interval dt_nominal + T_DT) have seen a jump? */
+        excess_1ms = jump_excess(&S, &o, (double)cfg->dt_nominal + (double)T_DT);
+        if (moving && stall == stalls[2]) {
+            assert_true(excess_1ms > 0.0); /* the test sees what the fix changes */
         }
-        print_message("row 7: %3.0f ms stall %s: %s after %d sample(s)%s%s\n",
-                      1e3 * (double)stall, moving ? "moving" : "at rest",
-                      fresh ? "fresh torque" : "fault", n, fresh ? "" : ": ",
-                      fresh ? "" : ph15_cause_name(S.out.fault));
+        if (moving) {
+            print_message("row 7: %3.0f ms stall moving: rejected dt, next sample OK; qd within "
+                          "%.1f %% of the true average velocity; |dtau| = %.2f of dtau_max "
+                          "dt_rate_cap (%.1f ms)%s\n",
+                          1e3 * (double)stall, 1e2 * v_err, dtau, 1e3 * rate_cap(cfg),
+                          excess_1ms > 0.0 ? "; a 1 ms credit would have seen an encoder jump"
+                                           : "");
+        } else {
+            print_message("row 7: %3.0f ms stall at rest: rejected dt, next sample OK; |dtau| = "
+                          "%.2f of dtau_max dt_rate_cap\n", 1e3 * (double)stall, dtau);
+        }
     }
+}
+
+/* Claim (row 7): the credit rule at its bounds: a rejected dt just above dt_max and
+ * exactly dt_stall_max is credited as itself; just above dt_stall_max, 0.3 s, 1 s, 1e9,
+ * Inf, NaN, 0 and negative dts as dt_nominal (unknown time), each still rejected as dt and
+ * counted. A 0.3 s stall (beyond dt_stall_max) keeps the former behaviour: at rest the
+ * next sample is used; moving, the next sample is rejected as encoder_jump exactly when
+ * the plant's motion exceeds the bound for the credited 1 ms + the next period. */
+static void test_row07_stall_beyond_dt_stall_max(void **unused) {
+    const ph15_config *cfg = cfg_of(&g_warm);
+#ifdef PH15_USE_FLOAT
+    const ph15_real above_max = nextafterf(cfg->dt_max, 1.0f);
+    const ph15_real above_stall = nextafterf(cfg->dt_stall_max, 2.0f);
+#else
+    const ph15_real above_max = nextafter(cfg->dt_max, 1.0);
+    const ph15_real above_stall = nextafter(cfg->dt_stall_max, 2.0);
+#endif
+    const double nominal = (double)cfg->dt_nominal;
+    const ph15_real dts[10] = {above_max,   cfg->dt_stall_max, above_stall,  PH15_R(0.3),
+                               PH15_R(1.0), PH15_R(1e9),       t_inf(),      t_qnan(),
+                               PH15_R(0.0), PH15_R(-0.1)};
+    const double credit[10] = {(double)above_max, (double)cfg->dt_stall_max, nominal, nominal,
+                               nominal,           nominal,                   nominal, nominal,
+                               nominal,           nominal};
+    int b, moving;
+    (void)unused;
+    for (b = 0; b < 10; ++b) {
+        S = g_warm;
+        assert_true(S.c.state.dt_pending == PH15_R(0.0));
+        assert_int_equal(tick_injected(&S, TGT_DT, 0, dts[b]), PH15_REJECTED);
+        assert_int_equal(S.out.reject_cause, PH15_CAUSE_DT);
+        assert_int_equal(S.out.dt_rejected, g_warm.out.dt_rejected + 1u);
+        if ((double)S.c.state.dt_pending != credit[b]) {
+            print_error("dt %.9g credited %.9g, expected %.9g\n", (double)dts[b],
+                        (double)S.c.state.dt_pending, credit[b]);
+            fail();
+        }
+    }
+    for (moving = 0; moving < 2; ++moving) {
+        const ph15_real stall = PH15_R(0.3);
+        stall_obs o;
+        double excess;
+        ph15_status st;
+        S = g_warm;
+        if (!moving) {
+            S.ref_R = PH15_R(0.0);
+            ph15_copy3(S.out.x, S.x0);
+            assert_int_equal(sim_run(&S, 2000), 0);
+        }
+        assert_int_equal(stall_tick(&S, stall, &o), PH15_REJECTED);
+        assert_int_equal(S.out.reject_cause, PH15_CAUSE_DT);
+        assert_true(S.c.state.dt_pending == cfg->dt_nominal);
+        st = sim_tick(&S);
+        excess = jump_excess(&S, &o, (double)cfg->dt_nominal + (double)T_DT);
+        if (excess > 0.0) {
+            assert_int_equal(st, PH15_REJECTED);
+            assert_int_equal(S.out.reject_cause, PH15_CAUSE_ENCODER_JUMP);
+        } else {
+            assert_int_equal(st, PH15_OK);
+        }
+        if (!moving) {
+            assert_int_equal(st, PH15_OK); /* at rest the arm has not moved */
+        } else {
+            assert_true(excess > 0.0); /* moving 0.3 s: beyond the 2 ms bound */
+        }
+        print_message("row 7: 300 ms stall %s (beyond dt_stall_max = %.0f ms): credited "
+                      "dt_nominal; next sample %s\n",
+                      moving ? "moving " : "at rest", 1e3 * (double)cfg->dt_stall_max,
+                      st == PH15_OK ? "OK" : ph15_cause_name(S.out.reject_cause));
+    }
+}
+
+/* Is |b_i - a_i| = dtau_max_i * dt (the rate limit's full step), to the rounding of
+ * a_i +- step inside the limiter? */
+static int at_rate_step(const ph15_config *cfg, ph15_real a, ph15_real b, int i, double dt) {
+    const double step = (double)cfg->dtau_max[i] * dt;
+    return fabs(fabs((double)b - (double)a) - step) <= 8.0 * T_EPS * (fabs((double)a) + step);
+}
+
+/* Claim (row 7): a credited stall is no licence for a larger torque step. (a) Accepted
+ * path: after a 100 ms stall at rest, the first sample brings a reference acceleration
+ * step (xdd_d = 20 m/s^2 along x, within ref_acc_limit) whose feed-forward demands more
+ * than the cap allows: the torque is rate limited and moves by exactly dtau_max *
+ * dt_rate_cap on a joint, by at most that on every joint, not by dtau_max * 101 ms.
+ * (b) Fault path: under a latched RAMP fault, the 100 ms stall's sample ramps each joint
+ * whose torque exceeds one capped step by exactly dtau_max * min(100 ms, dt_rate_cap)
+ * toward 0 (6 ms of ramp instead of the former 1 ms, not 100 ms: no drop to 0). */
+static void test_row07_stall_rate_cap(void **unused) {
+    const ph15_real stall = PH15_R(100e-3);
+    const ph15_config *cfg = cfg_of(&g_warm);
+    const double cap = rate_cap(cfg);
+    const double stall_step = (double)stall < cap ? (double)stall : cap;
+    stall_obs o;
+    int i, at_cap = 0, ramped = 0;
+    (void)unused;
+    assert_true(cap < (double)stall); /* the cap binds for this stall */
+    S = g_warm;
+    S.ref_R = PH15_R(0.0);
+    ph15_copy3(S.out.x, S.x0);
+    assert_int_equal(sim_run(&S, 2000), 0);
+    assert_int_equal(stall_tick(&S, stall, &o), PH15_REJECTED);
+    sim_prepare(&S);
+    S.in.xdd_d[0] = PH15_R(20.0);
+    assert_int_equal(sim_commit(&S), PH15_OK);
+    assert_true((S.out.flags & PH15_FLAG_RATE_LIMITED) != 0u);
+    assert_true(t_rate_ok(cfg, o.held, S.out.tau, cap));
+    for (i = 0; i < 3; ++i) {
+        at_cap += at_rate_step(cfg, o.held[i], S.out.tau[i], i, cap);
+    }
+    assert_true(at_cap >= 1);
+    /* (b) RAMP fault, then a stall */
+    S = g_warm;
+    assert_int_equal(expect_latch(&S, TGT_Q, 0, t_qnan(), PH15_CAUSE_Q_NONFINITE, 4), 2);
+    assert_int_equal(stall_tick(&S, stall, &o), PH15_FAULTED);
+    for (i = 0; i < 3; ++i) {
+        assert_true(t_abs(S.out.tau[i]) <= t_abs(o.held[i]));
+        if (t_abs(o.held[i]) > (double)cfg->dtau_max[i] * stall_step * 1.01) {
+            assert_true(at_rate_step(cfg, o.held[i], S.out.tau[i], i, stall_step));
+            ramped += 1;
+        }
+    }
+    assert_true(ramped >= 1);
+    print_message("row 7: after a 100 ms stall the torque step is capped at dtau_max x %.1f ms: "
+                  "%d joint(s) at the cap (accepted path), %d ramped by the capped step (RAMP)\n",
+                  1e3 * cap, at_cap, ramped);
+}
+
+/* Claim (row 7, fault path): with a fault latched (HOLD reaction, filtered velocity, the
+ * arm still coasting), a 100 ms stall's sample is unusable (dt), its time is credited as
+ * the time it took and its torque step is rate limited over its own interval capped at
+ * dt_rate_cap; the next sample passes the checks (no encoder_jump), its velocity is the
+ * filter's response to the true average velocity over the stall, and the hold follows
+ * g(q) - hold_damping qd at the rate limit (check_reaction). A 0.3 s stall (beyond
+ * dt_stall_max) is credited dt_nominal. */
+static void test_row07_stall_while_faulted(void **unused) {
+    const ph15_real stall = PH15_R(100e-3);
+    const ph15_config *cfg;
+    stall_obs o;
+    double excess_1ms, v_err, pending0;
+    (void)unused;
+    make_warm(&R, PH15_REACT_HOLD, 0);
+    S = R;
+    cfg = cfg_of(&S);
+    assert_int_equal(expect_latch(&S, TGT_Q, 1, t_qnan(), PH15_CAUSE_Q_NONFINITE, 4), 2);
+    check_reaction(&S, TGT_NONE, 0, 0, 5); /* valid samples under HOLD: dt_pending = 0 */
+    assert_true(S.c.state.dt_pending == PH15_R(0.0));
+    assert_true(t_max3abs(S.pl.qd) > 0.1); /* still coasting */
+    /* the stalled sample (check_reaction checks its rate interval: min(stall, cap)) */
+    ph15_copy3(S.in.q, o.q_last);
+    ph15_copy3(S.out.tau, o.held);
+    ph15_copy3(S.out.qd, o.qd_before);
+    plant_advance(&S.pl, S.out.tau, stall - T_DT);
+    S.t += stall - T_DT;
+    o.elapsed = (double)T_DT + (double)(stall - T_DT) + (double)T_DT;
+    check_reaction(&S, TGT_DT, 0, stall, 1);
+    assert_true(S.c.state.dt_pending == stall);
+    /* the next sample: valid (the check_reaction below asserts the HOLD target with qd) */
+    sim_prepare(&S);
+    assert_int_equal(ph15_check_input(&S.c.params, &S.c.state, &S.in), PH15_CAUSE_NONE);
+    excess_1ms = jump_excess(&S, &o, (double)cfg->dt_nominal + (double)T_DT);
+    assert_true(excess_1ms > 0.0); /* a 1 ms credit would have made it an encoder jump */
+    check_reaction(&S, TGT_NONE, 0, 0, 1);
+    assert_true(S.c.state.dt_pending == PH15_R(0.0));
+    v_err = check_stall_velocity(&S, &o);
+    check_reaction(&S, TGT_NONE, 0, 0, 20);
+    /* beyond dt_stall_max: unknown time */
+    pending0 = (double)S.c.state.dt_pending;
+    check_reaction(&S, TGT_DT, 0, PH15_R(0.3), 1);
+    assert_true((double)S.c.state.dt_pending == pending0 + (double)cfg->dt_nominal);
+    assert_int_equal(S.out.fault, PH15_CAUSE_Q_NONFINITE);
+    print_message("row 7: 100 ms stall with a HOLD fault latched: next sample valid, qd within "
+                  "%.1f %% of the true average velocity\n", 1e2 * v_err);
 }
 
 /* --- row 8: singular Jacobian --------------------------------------------------- */
@@ -1901,6 +2196,9 @@ int main(void) {
         cmocka_unit_test(test_row06_no_false_positive_at_rest),
         cmocka_unit_test(test_row07_dt_rejected),
         cmocka_unit_test(test_row07_dt_jitter_and_stall),
+        cmocka_unit_test(test_row07_stall_beyond_dt_stall_max),
+        cmocka_unit_test(test_row07_stall_while_faulted),
+        cmocka_unit_test(test_row07_stall_rate_cap),
         cmocka_unit_test(test_row08_singular_static),
         cmocka_unit_test(test_row08_singular_sweep),
         cmocka_unit_test(test_row09_joint_walls),

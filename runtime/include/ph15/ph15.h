@@ -340,7 +340,9 @@ typedef struct ph15_state {
     int32_t record_frozen;  /**< 1 once a fault latched: the record is kept */
     uint32_t cycles, rejected, dt_rejected, skipped_ids;
     ph15_real time;         /**< [s] since reset */
-    ph15_real dt_pending;   /**< [s] time of rejected samples, added to the next interval */
+    ph15_real dt_pending;   /**< [s] time the held torque acted since the last accepted q
+                                 (each rejected sample's dt if in (0, dt_stall_max], else
+                                 dt_nominal), added to the next interval */
     ph15_real q_prev[3];    /**< last accepted q */
     ph15_real qd_filt[3];   /**< filtered velocity */
     ph15_real z[3];         /**< observer state z (eq. 8) */
