@@ -26,8 +26,12 @@ static void ndob_factors(const ph15_params *p, ph15_state *s, ph15_real dt) {
     int i;
     for (i = 0; i < 3; ++i) {
         const ph15_real Ldt = p->ndob_L[i] * dt;
+        /* Euler: 1 - L dt turns negative (an oscillating estimate, unstable beyond
+         * L dt = 2) for an interval longer than 1/L, which a credited stall or held time
+         * can make (ph15_init bounds only L dt_max < 1): clamped at 0, the dead-beat limit
+         * of the exact factor e^{-L dt} (which tends to 0). The ZOH is exact for any dt. */
         s->ndob_a[i] = p->cfg.ndob_discretization == PH15_NDOB_EULER
-                           ? PH15_R(1.0) - Ldt
+                           ? ph15_max(PH15_R(1.0) - Ldt, PH15_R(0.0))
                            : PH15_R(1.0) + PH15_EXPM1(-Ldt);
     }
     s->dt_cached = dt;

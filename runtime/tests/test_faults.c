@@ -1251,6 +1251,38 @@ static void test_row07_stall_rate_cap(void **unused) {
                   1e3 * cap, at_cap, ramped);
 }
 
+/* Claim (row 7, observer): a credited stall can make the forward-Euler observer's factor
+ * 1 - L dt negative even where ph15_init's L dt_max < 1 holds (default Y, Mhat: L = 9.58
+ * 1/s; after a 200 ms stall L dt = 1.9: -0.9, an oscillating estimate, and beyond
+ * L dt = 2 a growing one). The factor is clamped at 0, the dead-beat limit of the exact
+ * e^{-L dt}: the estimate becomes the held input u_prev exactly, and stays finite. */
+static void test_row07_stall_euler_observer(void **unused) {
+    const ph15_real stall = PH15_R(0.2);
+    ph15_config cfg;
+    ph15_real pi[PH15_NPI], u_prev[3];
+    stall_obs o;
+    int i;
+    (void)unused;
+    loaded_config(&cfg, pi);
+    cfg.ndob_discretization = PH15_NDOB_EULER;
+    assert_true(stall <= cfg.dt_stall_max);
+    assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
+    assert_int_equal(sim_run(&S, 600), 0);
+    assert_int_equal(stall_tick(&S, stall, &o), PH15_REJECTED);
+    ph15_copy3(S.c.state.u_prev, u_prev);
+    assert_int_equal(sim_tick(&S), PH15_OK);
+    assert_true(t_output_finite(&S.out));
+    for (i = 0; i < 3; ++i) {
+        const double L = (double)cfg.ndob_Y[i] / (double)cfg.ndob_Mhat[i];
+        assert_true(L * (double)cfg.dt_max < 1.0); /* a valid Euler configuration */
+        assert_true(L * o.elapsed > 1.0);          /* ... whose factor the stall clamps */
+        assert_true(S.c.state.ndob_a[i] == PH15_R(0.0));
+        assert_true(S.c.state.z[i] == u_prev[i]);
+    }
+    assert_int_equal(sim_run(&S, 200), 0);
+    assert_true(t_output_finite(&S.out));
+}
+
 /* Claim (row 7, fault path): with a fault latched (HOLD reaction, filtered velocity, the
  * arm still coasting), a 100 ms stall's sample is unusable (dt), its time is credited as
  * the time it took and its torque step is rate limited over its own interval capped at
@@ -2199,6 +2231,7 @@ int main(void) {
         cmocka_unit_test(test_row07_stall_beyond_dt_stall_max),
         cmocka_unit_test(test_row07_stall_while_faulted),
         cmocka_unit_test(test_row07_stall_rate_cap),
+        cmocka_unit_test(test_row07_stall_euler_observer),
         cmocka_unit_test(test_row08_singular_static),
         cmocka_unit_test(test_row08_singular_sweep),
         cmocka_unit_test(test_row09_joint_walls),

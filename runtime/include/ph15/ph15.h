@@ -95,7 +95,8 @@ typedef enum ph15_ndob_mode {
 /** Observer discretisation (design_notes.md §2). */
 typedef enum ph15_ndob_discretization {
     PH15_NDOB_ZOH = 0,  /**< exact zero-order hold: z+ = e^{-L dt} z + (1 - e^{-L dt}) u */
-    PH15_NDOB_EULER = 1 /**< forward Euler: z+ = z + dt (-L z + L u) */
+    PH15_NDOB_EULER = 1 /**< forward Euler: z+ = z + dt (-L z + L u), the factor
+                             1 - L dt clamped at 0 for intervals longer than 1/L */
 } ph15_ndob_discretization;
 
 /** Source of the desired motion x_d, xd_d, xdd_d. */
