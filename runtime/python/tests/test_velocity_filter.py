@@ -98,3 +98,66 @@ def test_velocity_filter_against_theory(proof):
     proof.record("ph15_config_default comment: 0.056 rad/s unfiltered (confirmed), 0.022 rad/s "
                  "filtered (measured 0.010: 2.2x lower), 3.2 ms lag (the filter's τ; the "
                  "backward difference adds T/2 = 0.5 ms)")
+
+
+def test_velocity_filter_across_a_host_stall(proof):
+    """A host stall (the sample arrives 5, 30, 100 or 250 ms = dt_stall_max after the last
+    one, on the moving 1 Hz sinusoid, encoder-quantised q only) is rejected as ``dt`` and
+    counted, and its dt is credited as the time it took (``dt_pending``); the next sample is
+    used (no encoder jump) and its estimate is the filter's response over the true interval
+    T = stall + 1 ms to the measured average velocity (q1 - q0)/T: y = y0 + α_T (v - y0),
+    α_T = T/(τ + T), to rounding (1e-9 rad/s). A 300 ms gap (beyond dt_stall_max) is unknown
+    time: credited 1 ms, so the next sample is an encoder jump whenever the motion exceeds
+    v_max (1 ms + 1 ms) + jump_margin (checked from the sinusoid)."""
+    res = np.array(support.robot().device.joint_resolution)
+    cfg = binding.Controller.config_default()
+    cfg.law = binding.Law.V3
+    binding.assign(cfg.K, np.zeros(9))
+    binding.assign(cfg.D, np.zeros(9))
+    w = 2 * np.pi * FREQ
+    stall_max = float(cfg.dt_stall_max)
+    v_max = np.array(cfg.v_max, dtype=float)
+    margin = np.array(cfg.jump_margin, dtype=float)
+
+    def q_at(t: float) -> np.ndarray:
+        return sim.quantise((Q0 + AMP * np.sin(w * t))[None, :], res)[0]
+
+    for stall in (5e-3, 30e-3, 100e-3, stall_max, 0.3):
+        c = binding.Controller(cfg)
+        c.reset(q_at(0.0))
+        tau_f = float(c.params.qd_filter_tau)
+        t = 0.0
+        for _ in range(400):  # 0.4 s: filter settled, the joints moving
+            t += DT
+            st, out = c.step(q_at(t), DT)
+            assert st == binding.Status.OK
+        q0, y0, t0 = q_at(t), out.qd.copy(), t
+        t += stall
+        st, out = c.step(q_at(t), stall)
+        assert st == binding.Status.REJECTED
+        assert out.reject_cause == binding.Cause.DT and out.dt_rejected == 1
+        credited = stall if stall <= stall_max else float(cfg.dt_nominal)
+        assert float(c.state.dt_pending) == credited
+        t += DT
+        q1 = q_at(t)
+        st, out = c.step(q1, DT)
+        T = t - t0
+        if stall <= stall_max:
+            assert st == binding.Status.OK, binding.Cause(out.reject_cause)
+            v = (q1 - q0) / T
+            alpha = T / (tau_f + T)
+            expect = y0 + alpha * (v - y0)
+            np.testing.assert_allclose(out.qd, expect, rtol=0, atol=1e-9)
+            v_true = (AMP * (np.sin(w * t) - np.sin(w * t0))) / T  # unquantised average
+            proof.record(
+                f"{stall * 1e3:.0f} ms stall: rejected dt, credited {credited * 1e3:.0f} ms; "
+                f"next qd {np.array2string(out.qd, precision=4)} rad/s, true average "
+                f"{np.array2string(v_true, precision=4)} (over the 2 ms a 1 ms credit gave: "
+                f"{np.array2string((q1 - q0) / 2e-3, precision=3)})")
+        else:
+            jump = bool(np.any(np.abs(q1 - q0) > v_max * (credited + DT) + margin))
+            assert jump  # the sinusoid moves far in 0.3 s
+            assert st == binding.Status.REJECTED
+            assert out.reject_cause == binding.Cause.ENCODER_JUMP
+            proof.record(f"{stall * 1e3:.0f} ms gap (> dt_stall_max {stall_max * 1e3:.0f} ms): "
+                         f"credited {credited * 1e3:.0f} ms, next sample encoder_jump")
