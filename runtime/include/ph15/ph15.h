@@ -51,7 +51,7 @@ extern "C" {
 #define PH15_VERSION_MINOR 1
 #define PH15_VERSION_PATCH 0
 /** Bumped whenever a public struct's layout or an enum value changes. */
-#define PH15_ABI_VERSION 3u
+#define PH15_ABI_VERSION 4u
 
 #ifdef PH15_USE_FLOAT
 typedef float ph15_real;
@@ -95,7 +95,8 @@ typedef enum ph15_ndob_mode {
 /** Observer discretisation (design_notes.md §2). */
 typedef enum ph15_ndob_discretization {
     PH15_NDOB_ZOH = 0,  /**< exact zero-order hold: z+ = e^{-L dt} z + (1 - e^{-L dt}) u */
-    PH15_NDOB_EULER = 1 /**< forward Euler: z+ = z + dt (-L z + L u) */
+    PH15_NDOB_EULER = 1 /**< forward Euler: z+ = z + dt (-L z + L u), the factor
+                             1 - L dt clamped at 0 for intervals longer than 1/L */
 } ph15_ndob_discretization;
 
 /** Source of the desired motion x_d, xd_d, xdd_d. */
@@ -197,6 +198,10 @@ typedef struct ph15_config {
     ph15_real dt_nominal;         /**< [s] servo period (1e-3) */
     ph15_real dt_min;             /**< [s] smallest accepted dt */
     ph15_real dt_max;             /**< [s] largest accepted dt */
+    ph15_real dt_stall_max;       /**< [s] longest rejected dt credited as elapsed time: a
+                                       sample with dt in (dt_max, dt_stall_max] (a host
+                                       stall) is rejected, and its dt joins the next
+                                       accepted interval; beyond it, dt_nominal (0.25) */
 
     /* safety */
     ph15_real tau_max[3];        /**< per-joint torque limit [N m] (1.5A peak: 1.716, 1.445, 1.445) */
@@ -314,6 +319,9 @@ typedef struct ph15_params {
     ph15_real pi_model[PH15_NPI]; /**< lumped parameters of p_model (ph15_gen_lump) */
     ph15_real ndob_L[3];          /**< L = Y Mhat^-1 [1/s] */
     ph15_real qd_filter_tau;      /**< 1 / (2 pi f_c) [s] */
+    ph15_real dt_rate_cap;        /**< [s] longest interval the torque-rate limit is given:
+                                       dt_max (1 + the largest of max_dt_cycles,
+                                       max_stale_cycles, max_invalid_cycles) */
     uint32_t magic;               /**< set by ph15_init() */
 } ph15_params;
 
@@ -333,7 +341,9 @@ typedef struct ph15_state {
     int32_t record_frozen;  /**< 1 once a fault latched: the record is kept */
     uint32_t cycles, rejected, dt_rejected, skipped_ids;
     ph15_real time;         /**< [s] since reset */
-    ph15_real dt_pending;   /**< [s] time of rejected samples, added to the next interval */
+    ph15_real dt_pending;   /**< [s] time the held torque acted since the last accepted q
+                                 (each rejected sample's dt if in (0, dt_stall_max], else
+                                 dt_nominal), added to the next interval */
     ph15_real q_prev[3];    /**< last accepted q */
     ph15_real qd_filt[3];   /**< filtered velocity */
     ph15_real z[3];         /**< observer state z (eq. 8) */
