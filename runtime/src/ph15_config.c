@@ -501,6 +501,17 @@ ph15_status ph15_params_derive(ph15_params *p, const ph15_config *cfg, ph15_conf
         }
         p->dt_rate_cap = cfg->dt_max * (PH15_R(1.0) + (ph15_real)run);
     }
+    /* The hands-on detector's settling time (ph15_ndob.c): the observer estimates a constant
+     * load with the error e^{-L t} (ZOH, design_notes.md §2), so after 5 / L the residual of
+     * any load the arm can carry (|tau| <= tau_max: a few N at the tip) is below 0.7 % of it,
+     * far under handson_on_N; the slowest axis sets the time (0.52 s with Table I's L). */
+    {
+        ph15_real L_min = p->ndob_L[0];
+        for (i = 1; i < 3; ++i) {
+            L_min = ph15_min(L_min, p->ndob_L[i]);
+        }
+        p->handson_settle = PH15_R(5.0) / L_min;
+    }
     p->magic = PH15_PARAMS_MAGIC;
     return PH15_OK;
 }

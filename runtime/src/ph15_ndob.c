@@ -78,7 +78,9 @@ void ph15_mode_switch(const ph15_params *p, ph15_state *s, int32_t new_active,
 
 /* Hands-on detector (beyond the paper): deviation of f_hat from a slowly tracked baseline,
  * with hysteresis (on > off) and dwell times in both directions. The baseline follows
- * f_hat only while no hand is detected and the deviation is below the on-threshold. */
+ * f_hat only while no hand is detected and the deviation is below the on-threshold, and
+ * equals it while settling (hands_on = -1, handson_settle after a reset or a switch to
+ * AUTO: a hand already present then is learnt as part of the static load). */
 static void detector(const ph15_params *p, ph15_state *s, ph15_real dt,
                      const ph15_real tau_ndob[3], const ph15_real f_hat[3]) {
     const ph15_config *cfg = &p->cfg;
@@ -91,9 +93,18 @@ static void detector(const ph15_params *p, ph15_state *s, ph15_real dt,
     }
     dev = PH15_SQRT(dev2);
     if (s->hands_on < 0) {
+        /* settling (after a reset or a switch to AUTO): the baselines follow the estimate
+         * until the observer has converged on the static load (handson_settle = 5 / L).
+         * Starting them from the first estimate instead took a tool the model does not know
+         * for a hand as the estimate rose from 0 at reset: OFFLINE with the compensation 0,
+         * for good (a 0.1 kg tool: 13 cm sag, test_static_load.py) */
         ph15_copy3(f_hat, s->baseline);
         ph15_copy3(tau_ndob, s->baseline_tau);
-        s->hands_on = 0;
+        s->dwell += dt;
+        if (s->dwell >= p->handson_settle) {
+            s->hands_on = 0;
+            s->dwell = PH15_R(0.0);
+        }
         return;
     }
     if (!s->hands_on) {

@@ -411,8 +411,9 @@ ph15_status ph15_set_mode_pure(const ph15_params *params, ph15_state *s, int32_t
     }
     s->mode_request = mode;
     if (mode == PH15_NDOB_AUTO) {
-        /* -1: the detector starts its baselines from the next estimate (a static load
-         * present at the switch is not a hand) */
+        /* -1: the detector's baselines follow the estimate for handson_settle before it
+         * detects (a static load present at the switch, or still being learnt by the
+         * observer, is not a hand) */
         s->hands_on = -1;
         s->dwell = PH15_R(0.0);
     }

@@ -523,6 +523,29 @@ static void test_rate_cap_derived(void **unused) {
     }
 }
 
+/* Claim (ph15.h, ph15_params.handson_settle): the hands-on detector's settling time is five
+ * time constants of the slowest observer axis, 5 / min_i (Y_i / Mhat_i), whichever axis that
+ * is (default: 5 / 9.58 = 0.522 s). */
+static void test_handson_settle_derived(void **unused) {
+    static const double Y[3][3] = {{9.58e-3, 9.58e-3, 9.58e-3},
+                                   {2e-2, 5e-3, 1e-2},
+                                   {2e-2, 1e-2, 4e-3}};
+    ph15_config cfg;
+    int k, i;
+    (void)unused;
+    for (k = 0; k < 3; ++k) {
+        double L_min = HUGE_VAL;
+        ph15_config_default(&cfg);
+        for (i = 0; i < 3; ++i) {
+            cfg.ndob_Y[i] = (ph15_real)Y[k][i];
+            L_min = fmin(L_min, (double)cfg.ndob_Y[i] / (double)cfg.ndob_Mhat[i]);
+        }
+        assert_int_equal(ph15_init(&g_c, &cfg, NULL), PH15_OK);
+        assert_true(fabs((double)g_c.params.handson_settle - 5.0 / L_min) <=
+                    8.0 * T_EPS * (5.0 / L_min));
+    }
+}
+
 /* Claim: values that are finite but overflow the derived constants are rejected by BOTH
  * ph15_config_validate and ph15_init (the header promises the same checks): link lengths
  * whose squares overflow the lumped parameters, and L = Y / Mhat overflowing. */
@@ -661,6 +684,7 @@ int main(void) {
         cmocka_unit_test(test_cross_field),
         cmocka_unit_test(test_dt_stall_max),
         cmocka_unit_test(test_rate_cap_derived),
+        cmocka_unit_test(test_handson_settle_derived),
         cmocka_unit_test(test_swapped_units),
         cmocka_unit_test(test_derived_overflow),
         cmocka_unit_test(test_null_pointers),

@@ -179,7 +179,9 @@ typedef struct ph15_config {
     int32_t ndob_mode;        /**< initial ph15_ndob_mode */
     ph15_real blend_time;     /**< [s] compensation blend on every mode switch (bumpless) */
 
-    /* hands-on detector (PH15_NDOB_AUTO): |f_hat - f_baseline| with hysteresis + dwell */
+    /* hands-on detector (PH15_NDOB_AUTO): |f_hat - f_baseline| with hysteresis + dwell;
+     * after a reset or a switch to AUTO the baselines first follow the estimate for
+     * ph15_params.handson_settle (5 observer time constants), then detection starts */
     ph15_real handson_on_N;        /**< deviation [N] above which a hand is assumed */
     ph15_real handson_off_N;       /**< deviation [N] below which it is assumed gone */
     ph15_real handson_dwell_on;    /**< [s] the deviation must persist to switch OFFLINE */
@@ -322,6 +324,11 @@ typedef struct ph15_params {
     ph15_real dt_rate_cap;        /**< [s] longest interval the torque-rate limit is given:
                                        dt_max (1 + the largest of max_dt_cycles,
                                        max_stale_cycles, max_invalid_cycles) */
+    ph15_real handson_settle;     /**< [s] 5 / min_i L_i: after ph15_reset() or a switch to
+                                       PH15_NDOB_AUTO the hands-on detector lets its baselines
+                                       follow the estimate this long before it detects, so
+                                       the observer has converged on the static load (a tool
+                                       the model does not know is not a hand) */
     uint32_t magic;               /**< set by ph15_init() */
 } ph15_params;
 

@@ -313,6 +313,7 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("ndob_L", R, "3"),
         ("qd_filter_tau", R, None),
         ("dt_rate_cap", R, None),
+        ("handson_settle", R, None),
         ("magic", U32, None),
     ),
     "ph15_state": (
