@@ -159,9 +159,18 @@ def init_seeds() -> tuple[dict[str, bytes], dict[str, bytes]]:
         + edit(f, "p_model", 2, 1, 8)
         + motion(3, 7)
     )
+    # F4: ndob_Mhat = DBL_MAX and ndob_Y = 1e-300: L = Y / Mhat underflows to 0 and
+    # ph15_params_derive divided 5 by it (the hands-on detector's settling time)
+    f4 = (
+        bytes([0, 2])
+        + edit(f, "ndob_Mhat", 0, 1, 9)
+        + edit(f, "ndob_Y", 0, 1, 5)
+        + motion(3, 8)
+    )
     return seeds, {
         "F2_hold_damping_overflow_nan_torque.bin": f2,
         "F3_jacobian_inverse_division_by_zero.bin": f3,
+        "F4_handson_settle_division_by_zero.bin": f4,
     }
 
 
@@ -223,7 +232,7 @@ def main() -> int:
     write(CORPUS / "init", init)
     write(CORPUS / "init_f", init)
     write(FINDINGS, findings)
-    # F2, F3 are fixed in runtime/src: their reproducers join the init corpora
+    # F2, F3, F4 are fixed in runtime/src: their reproducers join the init corpora
     write(CORPUS / "init", findings)
     write(CORPUS / "init_f", findings)
     pseeds, pfindings = params_seeds()

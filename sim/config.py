@@ -92,6 +92,7 @@ LAWS: Final[dict[str, int]] = {"v1": 1, "v2": 2, "v3": 3}
 NDOB_MODES: Final[dict[str, int]] = {"off": 0, "online": 1, "offline": 2, "auto": 3}
 REFERENCES: Final[dict[str, int]] = {"input": 0, "circle": 1, "setpoint": 2}
 DISCRETIZATIONS: Final[dict[str, int]] = {"zoh": 0, "euler": 1}
+OFFLINE_FRAMES: Final[dict[str, int]] = {"joint": 0, "cartesian": 1}
 FAULT_REACTIONS: Final[dict[str, int]] = {"ramp": 0, "hold": 1}
 INTEGRATORS: Final[tuple[str, ...]] = ("rk4", "dopri5")
 
@@ -117,6 +118,7 @@ CONFIG_FIELDS: Final[dict[str, tuple[str, int]]] = {
     "ndob_discretization": ("int", 0),
     "ndob_mode": ("int", 0),
     "blend_time": ("real", 0),
+    "offline_frame": ("int", 0),
     "handson_on_N": ("real", 0),
     "handson_off_N": ("real", 0),
     "handson_dwell_on": ("real", 0),
@@ -461,6 +463,8 @@ def _parse_overrides(ctx: _Ctx, table: Any) -> dict[str, Any]:
         kind, n = CONFIG_FIELDS[name]
         if name == "ndob_discretization":
             out[name] = _enum(DISCRETIZATIONS, "discretization")(ctx, name, v)
+        elif name == "offline_frame":
+            out[name] = _enum(OFFLINE_FRAMES, "OFFLINE frame")(ctx, name, v)
         elif name in ("fault_reaction", "ref_fault_reaction"):
             out[name] = _enum(FAULT_REACTIONS, "fault reaction")(ctx, name, v)
         elif kind == "int":

@@ -42,7 +42,7 @@ static const fz_field k_fields[] = {
     FR(circle_radius, 1), FR(circle_period, 1), FR(setpoint, 3), FR(setpoint_ramp_time, 1),
     FR(ref_smoothing_tau, 1), FR(ref_pos_limit, 1), FR(ref_vel_limit, 1),
     FR(ref_acc_limit, 1), FR(ndob_Mhat, 3), FR(ndob_Y, 3), FI(ndob_discretization),
-    FI(ndob_mode), FR(blend_time, 1), FR(handson_on_N, 1), FR(handson_off_N, 1),
+    FI(ndob_mode), FR(blend_time, 1), FI(offline_frame), FR(handson_on_N, 1), FR(handson_off_N, 1),
     FR(handson_dwell_on, 1), FR(handson_dwell_off, 1), FR(handson_baseline_tau, 1),
     FR(dls_det_threshold, 1), FR(dls_lambda_max, 1), FI(use_host_qd),
     FR(qd_filter_cutoff_hz, 1), FR(v_max, 3), FR(jump_margin, 3), FR(dt_nominal, 1),

@@ -62,6 +62,9 @@ void ph15_config_default(ph15_config *cfg) {
     set3(cfg->ndob_Mhat, PH15_R(1.0e-3), PH15_R(1.0e-3), PH15_R(1.0e-3)); /* Table I */
     set3(cfg->ndob_Y, PH15_R(9.58e-3), PH15_R(9.58e-3), PH15_R(9.58e-3)); /* Table I */
     cfg->ndob_discretization = PH15_NDOB_ZOH;
+    /* the paper's OFFLINE, a constant joint torque; CARTESIAN carries a tool's weight across
+     * poses (README: use it for tools heavier than the paper's 45 g) */
+    cfg->offline_frame = PH15_OFFLINE_JOINT;
     cfg->ndob_mode = PH15_NDOB_ONLINE;
     cfg->blend_time = PH15_R(0.05);
 
@@ -308,6 +311,7 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     enum_in(c, "ndob_discretization", cfg->ndob_discretization, PH15_NDOB_ZOH, PH15_NDOB_EULER);
     enum_in(c, "ndob_mode", cfg->ndob_mode, PH15_NDOB_OFF, PH15_NDOB_AUTO);
     nonneg_n(c, "blend_time", &cfg->blend_time, 1);
+    enum_in(c, "offline_frame", cfg->offline_frame, PH15_OFFLINE_JOINT, PH15_OFFLINE_CARTESIAN);
 
     nonneg_n(c, "handson_off_N", &cfg->handson_off_N, 1);
     positive_n(c, "handson_on_N", &cfg->handson_on_N, 1);
@@ -435,8 +439,16 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     }
     if (c->ok) {
         for (i = 0; i < 3; ++i) {
-            if (!ph15_finite(cfg->ndob_Y[i] / cfg->ndob_Mhat[i])) {
+            L = cfg->ndob_Y[i] / cfg->ndob_Mhat[i];
+            if (!ph15_finite(L)) {
                 fail(c, "ndob_Y", "L = Y / Mhat overflows");
+                break;
+            }
+            /* an L that underflows to 0 is an observer that never converges, and the
+             * detector's settling time 5 / L (ph15_params_derive) would divide by it (fuzz
+             * finding F4) or overflow */
+            if (!(L > PH15_R(0.0)) || !ph15_finite(PH15_R(5.0) / L)) {
+                fail(c, "ndob_Y", "L = Y / Mhat underflows (settling time 5 / L not finite)");
                 break;
             }
         }

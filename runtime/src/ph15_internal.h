@@ -132,14 +132,17 @@ void ph15_ndob_update(const ph15_params *p, ph15_state *s, ph15_real dt, const p
 void ph15_ndob_input(const ph15_params *p, ph15_state *s, const ph15_model_terms *m,
                      const ph15_real qd[3], const ph15_real tau_applied[3]);
 
-/** Mode logic (explicit, hands-on detector) and bumpless blending -> tau_comp. */
+/** Mode logic (explicit, hands-on detector) and bumpless blending -> tau_comp. J: this
+ *  cycle's Jacobian (the CARTESIAN OFFLINE frame maps the captured tip force through J^T). */
 void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
-                       const ph15_real tau_ndob[3], const ph15_real f_hat[3], int fhat_valid,
-                       ph15_real tau_comp[3], uint32_t *flags);
+                       const ph15_real J[9], const ph15_real tau_ndob[3],
+                       const ph15_real f_hat[3], int fhat_valid, ph15_real tau_comp[3],
+                       uint32_t *flags);
 
-/** Start a blend toward a new effective mode (captures the current compensation). */
+/** Start a blend toward a new effective mode (captures the current compensation, in joint
+ *  torque and as a tip force). */
 void ph15_mode_switch(const ph15_params *p, ph15_state *s, int32_t new_active,
-                      const ph15_real tau_ndob[3]);
+                      const ph15_real tau_ndob[3], const ph15_real f_hat[3]);
 
 /** Joint-limit walls, the speed limit near the joint limits and workspace walls added to tau. */
 void ph15_walls(const ph15_params *p, const ph15_model_terms *m, const ph15_real q[3],

@@ -14,7 +14,9 @@
  * wind up (reliability.md lesson 4).
  *
  * Compensation (Fig. 1, Sec. IV): OFF -> 0; ONLINE -> tau_NDOB; OFFLINE -> a constant c
- * captured at the switch. Every switch blends linearly from the compensation applied in
+ * captured at the switch (offline_frame JOINT), or J(q)^T f_c with the tip force f_c
+ * captured at the switch (CARTESIAN: "an appropriate constant gravity", Sec. IV, of a tool
+ * is a constant force at the tip, whose joint torque changes as the pose does). Every switch blends linearly from the compensation applied in
  * the previous cycle to the new target over blend_time (bumpless), and the torque-rate
  * limit bounds the per-cycle change in any case. AUTO runs the hands-on detector.
  */
@@ -60,14 +62,16 @@ void ph15_ndob_input(const ph15_params *p, ph15_state *s, const ph15_model_terms
 }
 
 void ph15_mode_switch(const ph15_params *p, ph15_state *s, int32_t new_active,
-                      const ph15_real tau_ndob[3]) {
+                      const ph15_real tau_ndob[3], const ph15_real f_hat[3]) {
     int i;
     if (new_active == PH15_NDOB_OFFLINE) {
+        const int from_baseline = s->mode_request == PH15_NDOB_AUTO;
         for (i = 0; i < 3; ++i) {
             /* explicit OFFLINE: the estimate now (tool held still); AUTO: the estimate
-             * before the hand was detected */
-            s->offline_c[i] =
-                s->mode_request == PH15_NDOB_AUTO ? s->baseline_tau[i] : tau_ndob[i];
+             * before the hand was detected. Both frames are captured, so a parameter
+             * update that changes offline_frame has both at hand. */
+            s->offline_c[i] = from_baseline ? s->baseline_tau[i] : tau_ndob[i];
+            s->offline_f[i] = from_baseline ? s->baseline[i] : f_hat[i];
         }
     }
     ph15_copy3(s->comp_prev, s->comp_from);
@@ -136,11 +140,12 @@ static void detector(const ph15_params *p, ph15_state *s, ph15_real dt,
 }
 
 void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
-                       const ph15_real tau_ndob[3], const ph15_real f_hat[3], int fhat_valid,
-                       ph15_real tau_comp[3], uint32_t *flags) {
+                       const ph15_real J[9], const ph15_real tau_ndob[3],
+                       const ph15_real f_hat[3], int fhat_valid, ph15_real tau_comp[3],
+                       uint32_t *flags) {
     const ph15_config *cfg = &p->cfg;
     int32_t want = s->mode_request;
-    ph15_real target[3];
+    ph15_real target[3], offline[3];
     ph15_real w;
     int i;
     if (want == PH15_NDOB_AUTO) {
@@ -153,11 +158,19 @@ void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
         }
     }
     if (want != s->mode_active) {
-        ph15_mode_switch(p, s, want, tau_ndob);
+        ph15_mode_switch(p, s, want, tau_ndob, f_hat);
+    }
+    if (cfg->offline_frame == PH15_OFFLINE_CARTESIAN) {
+        /* the captured tip force through this pose's J^T (well defined at any pose: only
+         * J^-T, not J^T, degrades near a singularity): a tool's weight is a constant force
+         * at the tip, and the joint torque that carries it changes with the pose */
+        ph15_mtv(J, s->offline_f, offline);
+    } else {
+        ph15_copy3(s->offline_c, offline);
     }
     for (i = 0; i < 3; ++i) {
         target[i] = s->mode_active == PH15_NDOB_ONLINE    ? tau_ndob[i]
-                    : s->mode_active == PH15_NDOB_OFFLINE ? s->offline_c[i]
+                    : s->mode_active == PH15_NDOB_OFFLINE ? offline[i]
                                                           : PH15_R(0.0);
     }
     w = cfg->blend_time > PH15_R(0.0) ? s->blend_t / cfg->blend_time : PH15_R(1.0);

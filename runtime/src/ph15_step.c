@@ -250,7 +250,8 @@ PH15_NOINLINE static int32_t run_cycle(const ph15_params *p, ph15_state *s,
     }
     ph15_ndob_update(p, s, dt, out->qd, out->tau_ndob);
     ph15_mtv(Jinv, out->tau_ndob, out->f_hat); /* f_hat = J^-T tau_NDOB */
-    ph15_compensation(p, s, dt, out->tau_ndob, out->f_hat, !damped, out->tau_comp, &flags);
+    ph15_compensation(p, s, dt, m->J, out->tau_ndob, out->f_hat, !damped, out->tau_comp,
+                      &flags);
 
     for (i = 0; i < 3; ++i) {
         tau[i] = out->tau_imp[i] - out->tau_comp[i];

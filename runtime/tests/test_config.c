@@ -310,6 +310,7 @@ static void test_enums_and_counters(void **unused) {
         {offsetof(ph15_config, reference), "reference", {-1, 3, INT32_MAX}},
         {offsetof(ph15_config, ndob_discretization), "ndob_discretization", {-1, 2, 99}},
         {offsetof(ph15_config, ndob_mode), "ndob_mode", {-1, 4, INT32_MIN}},
+        {offsetof(ph15_config, offline_frame), "offline_frame", {-1, 2, INT32_MAX}},
         {offsetof(ph15_config, use_host_qd), "use_host_qd", {-1, 2, 7}},
         {offsetof(ph15_config, fault_reaction), "fault_reaction", {-1, 2, INT32_MAX}},
         {offsetof(ph15_config, ref_fault_reaction), "ref_fault_reaction", {-1, 2, INT32_MIN}},
@@ -566,6 +567,12 @@ static void test_derived_overflow(void **unused) {
         cfg.ndob_Y[j] = T_BIG;
         cfg.ndob_Mhat[j] = PH15_R(1e-3);
         expect_reject(&cfg, "ndob_Y", "overflow", "L overflow");
+        /* fuzz finding F4: L underflowing to 0 (or so small that the detector's settling
+         * time 5 / L overflows) is rejected, not divided by */
+        cfg = base;
+        cfg.ndob_Y[j] = PH15_R(1.2e-38); /* a normal float; / T_BIG underflows in both builds */
+        cfg.ndob_Mhat[j] = T_BIG;
+        expect_reject(&cfg, "ndob_Y", "underflows", "L underflow");
     }
 }
 

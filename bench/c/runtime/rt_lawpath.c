@@ -28,7 +28,7 @@ double bench_rt_law_path(bench_rt_ctx *c, const ph15_input *in) {
     ph15_law_eval(p, &m, Jinv, in->qd, xd, x_d, xd_d, xdd_d, tau_imp);
     ph15_ndob_update(p, s, dt, in->qd, tau_ndob);
     ph15_mtv(Jinv, tau_ndob, f_hat);
-    ph15_compensation(p, s, dt, tau_ndob, f_hat, !damped, tau_comp, &flags);
+    ph15_compensation(p, s, dt, m.J, tau_ndob, f_hat, !damped, tau_comp, &flags);
     for (i = 0; i < 3; ++i) {
         tau[i] = tau_imp[i] - tau_comp[i];
     }

@@ -99,6 +99,14 @@ typedef enum ph15_ndob_discretization {
                              1 - L dt clamped at 0 for intervals longer than 1/L */
 } ph15_ndob_discretization;
 
+/** How PH15_NDOB_OFFLINE holds the compensation captured at the switch. */
+typedef enum ph15_offline_frame {
+    PH15_OFFLINE_JOINT = 0,    /**< constant joint torque c (Sec. IV read literally; default) */
+    PH15_OFFLINE_CARTESIAN = 1 /**< constant tip force f_c: J(q)^T f_c at every pose, so a
+                                    tool's weight stays compensated while a hand moves the
+                                    scope to another pose (beyond the paper) */
+} ph15_offline_frame;
+
 /** Source of the desired motion x_d, xd_d, xdd_d. */
 typedef enum ph15_reference {
     PH15_REF_INPUT = 0,    /**< from ph15_input.x_d, xd_d, xdd_d */
@@ -178,6 +186,7 @@ typedef struct ph15_config {
     int32_t ndob_discretization; /**< ph15_ndob_discretization */
     int32_t ndob_mode;        /**< initial ph15_ndob_mode */
     ph15_real blend_time;     /**< [s] compensation blend on every mode switch (bumpless) */
+    int32_t offline_frame;    /**< ph15_offline_frame of PH15_NDOB_OFFLINE (default JOINT) */
 
     /* hands-on detector (PH15_NDOB_AUTO): |f_hat - f_baseline| with hysteresis + dwell;
      * after a reset or a switch to AUTO the baselines first follow the estimate for
@@ -359,7 +368,9 @@ typedef struct ph15_state {
     ph15_real comp_prev[3]; /**< compensation applied in the previous cycle */
     ph15_real comp_from[3]; /**< compensation at the start of the current blend */
     ph15_real blend_t;      /**< [s] elapsed in the current blend (>= blend_time: done) */
-    ph15_real offline_c[3]; /**< constant compensation of OFFLINE */
+    ph15_real offline_c[3]; /**< constant compensation of OFFLINE [N m] (JOINT frame) */
+    ph15_real offline_f[3]; /**< the same as a tip force [N] (CARTESIAN frame): f_hat, or
+                                 the detector's baseline in AUTO, at the switch */
     ph15_real baseline[3];  /**< hands-on detector: f_hat baseline [N] */
     ph15_real baseline_tau[3]; /**< tau_NDOB baseline [N m] (OFFLINE capture in AUTO) */
     ph15_real dwell;        /**< [s] detector dwell timer */

@@ -53,6 +53,10 @@
  *     respect to the set the controller ran), apply requests the new mode exactly as
  *     ph15_set_mode() does (blended over blend_time, AUTO restarts its baselines); if it is
  *     unchanged, a mode the RT side chose with ph15_set_mode() stays in force.
+ *   - offline_frame: both frames are captured at every switch to OFFLINE (offline_c and
+ *     offline_f), so a set that changes it while OFFLINE holds the same compensation in the
+ *     other frame from the next cycle (equal at the pose of the switch; the torque-rate
+ *     limit bounds the difference elsewhere).
  *   - blend in progress: its fraction is kept (the elapsed time is rescaled to the new
  *     blend_time), so the compensation does not jump.
  *   - reference: PH15_REF_CIRCLE and PH15_REF_SETPOINT are functions of the time since

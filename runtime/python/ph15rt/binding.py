@@ -117,6 +117,13 @@ class NdobDiscretization(enum.IntEnum):
     EULER = 1
 
 
+class OfflineFrame(enum.IntEnum):
+    """ph15_offline_frame (``PH15_OFFLINE_``)."""
+
+    JOINT = 0
+    CARTESIAN = 1
+
+
 class Reference(enum.IntEnum):
     """ph15_reference (``PH15_REF_``)."""
 
@@ -173,6 +180,7 @@ C_ENUMS: dict[str, tuple[type[enum.IntEnum], str]] = {
     "ph15_law": (Law, "PH15_LAW_"),
     "ph15_ndob_mode": (NdobMode, "PH15_NDOB_"),
     "ph15_ndob_discretization": (NdobDiscretization, "PH15_NDOB_"),
+    "ph15_offline_frame": (OfflineFrame, "PH15_OFFLINE_"),
     "ph15_reference": (Reference, "PH15_REF_"),
     "ph15_fault_reaction": (FaultReaction, "PH15_REACT_"),
     "ph15_cause": (Cause, "PH15_CAUSE_"),
@@ -209,6 +217,7 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("ndob_discretization", I32, None),
         ("ndob_mode", I32, None),
         ("blend_time", R, None),
+        ("offline_frame", I32, None),
         ("handson_on_N", R, None),
         ("handson_off_N", R, None),
         ("handson_dwell_on", R, None),
@@ -344,6 +353,7 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("comp_from", R, "3"),
         ("blend_t", R, None),
         ("offline_c", R, "3"),
+        ("offline_f", R, "3"),
         ("baseline", R, "3"),
         ("baseline_tau", R, "3"),
         ("dwell", R, None),
