@@ -439,16 +439,14 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     }
     if (c->ok) {
         for (i = 0; i < 3; ++i) {
-            L = cfg->ndob_Y[i] / cfg->ndob_Mhat[i];
-            if (!ph15_finite(L)) {
-                fail(c, "ndob_Y", "L = Y / Mhat overflows");
-                break;
-            }
             /* an L that underflows to 0 is an observer that never converges, and the
              * detector's settling time 5 / L (ph15_params_derive) would divide by it (fuzz
-             * finding F4) or overflow */
-            if (!(L > PH15_R(0.0)) || !ph15_finite(PH15_R(5.0) / L)) {
-                fail(c, "ndob_Y", "L = Y / Mhat underflows (settling time 5 / L not finite)");
+             * finding F4) or overflow; both checks in one condition (one break: MISRA 15.4) */
+            L = cfg->ndob_Y[i] / cfg->ndob_Mhat[i];
+            if (!ph15_finite(L) || !(L > PH15_R(0.0)) || !ph15_finite(PH15_R(5.0) / L)) {
+                fail(c, "ndob_Y",
+                     ph15_finite(L) ? "L = Y / Mhat underflows (settling time 5 / L not finite)"
+                                    : "L = Y / Mhat overflows");
                 break;
             }
         }
