@@ -142,7 +142,7 @@ void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
 /** Start a blend toward a new effective mode (captures the current compensation, in joint
  *  torque and as a tip force). */
 void ph15_mode_switch(const ph15_params *p, ph15_state *s, int32_t new_active,
-                      const ph15_real tau_ndob[3], const ph15_real f_hat[3]);
+                      const ph15_real tau_ndob[3], const ph15_real f_hat[3], int fhat_valid);
 
 /** Joint-limit walls, the speed limit near the joint limits and workspace walls added to tau. */
 void ph15_walls(const ph15_params *p, const ph15_model_terms *m, const ph15_real q[3],

@@ -16,7 +16,8 @@
  * Compensation (Fig. 1, Sec. IV): OFF -> 0; ONLINE -> tau_NDOB; OFFLINE -> a constant c
  * captured at the switch (offline_frame JOINT), or J(q)^T f_c with the tip force f_c
  * captured at the switch (CARTESIAN: "an appropriate constant gravity", Sec. IV, of a tool
- * is a constant force at the tip, whose joint torque changes as the pose does). Every switch blends linearly from the compensation applied in
+ * is a constant force at the tip, whose joint torque changes as the pose does; a tip force
+ * captured at a near-singular pose, where f_hat is invalid, is not used: offline_c is). Every switch blends linearly from the compensation applied in
  * the previous cycle to the new target over blend_time (bumpless), and the torque-rate
  * limit bounds the per-cycle change in any case. AUTO runs the hands-on detector.
  */
@@ -62,10 +63,13 @@ void ph15_ndob_input(const ph15_params *p, ph15_state *s, const ph15_model_terms
 }
 
 void ph15_mode_switch(const ph15_params *p, ph15_state *s, int32_t new_active,
-                      const ph15_real tau_ndob[3], const ph15_real f_hat[3]) {
+                      const ph15_real tau_ndob[3], const ph15_real f_hat[3], int fhat_valid) {
     int i;
     if (new_active == PH15_NDOB_OFFLINE) {
         const int from_baseline = s->mode_request == PH15_NDOB_AUTO;
+        /* the detector's baseline only follows valid estimates; an f_hat of a near-singular
+         * pose (J^-T damped) is not the tip force, so it is not held as one */
+        s->offline_f_valid = from_baseline || fhat_valid;
         for (i = 0; i < 3; ++i) {
             /* explicit OFFLINE: the estimate now (tool held still); AUTO: the estimate
              * before the hand was detected. Both frames are captured, so a parameter
@@ -158,9 +162,9 @@ void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
         }
     }
     if (want != s->mode_active) {
-        ph15_mode_switch(p, s, want, tau_ndob, f_hat);
+        ph15_mode_switch(p, s, want, tau_ndob, f_hat, fhat_valid);
     }
-    if (cfg->offline_frame == PH15_OFFLINE_CARTESIAN) {
+    if (cfg->offline_frame == PH15_OFFLINE_CARTESIAN && s->offline_f_valid) {
         /* the captured tip force through this pose's J^T (well defined at any pose: only
          * J^-T, not J^T, degrades near a singularity): a tool's weight is a constant force
          * at the tip, and the joint torque that carries it changes with the pose */

@@ -1931,6 +1931,74 @@ static void test_row10_blocked_still_encoder(void **unused) {
                   "in 10 s\n", max_net);
 }
 
+/* Claim (ph15.h offline_f_valid): with offline_frame = CARTESIAN, an explicit switch to
+ * OFFLINE at a near-singular pose (FHAT_INVALID: J^-T damped, so f_hat is not the tip
+ * force) does not hold that f_hat as a tip force: offline_f_valid = 0 and, once the blend
+ * is done, the compensation is the captured joint torque offline_c = tau_NDOB at the switch
+ * (as in the JOINT frame), to rounding of the blend's last step. The same switch at the
+ * regular test pose captures a valid tip force. */
+/* One tick at the held pose q0 (the plant is blocked), with the dither and the references
+ * of test_row08_singular_static (q3 +- 1e-4 rad, its host velocity; a still encoder under
+ * the law's push would be a frozen encoder). */
+static ph15_status offline_capture_tick(sim *s, const ph15_real q0[3], int singular) {
+    const double ph = 0.3 * (double)(s->n_log + 1u);
+    sim_prepare(s);
+    ph15_copy3(q0, s->in.q);
+    s->in.q[2] = q0[2] + (ph15_real)(1e-4 * sin(ph));
+    s->in.qd[0] = s->in.qd[1] = PH15_R(0.0);
+    s->in.qd[2] = (ph15_real)(1e-4 * 0.3 / (double)T_DT * cos(ph));
+    if (singular) {
+        singular_refs(s, q0, &s->in);
+    }
+    return sim_commit(s);
+}
+
+static void test_offline_cartesian_singular_capture(void **unused) {
+    ph15_config cfg;
+    int pose, k, i;
+    (void)unused;
+    ph15_config_default(&cfg);
+    cfg.offline_frame = PH15_OFFLINE_CARTESIAN;
+    for (pose = 0; pose < 2; ++pose) {
+        ph15_real q0[3], captured[3];
+        if (pose == 0) {
+            singular_pose(&cfg, 0, q0);
+        } else {
+            ph15_copy3(t_pose(), q0);
+        }
+        assert_int_equal(sim_init(&S, &cfg, q0, NULL), PH15_OK);
+        S.pl.blocked = 1;
+        S.host_qd = 1;
+        for (k = 0; k < 300; ++k) {
+            const ph15_status st = offline_capture_tick(&S, q0, pose == 0);
+            if (st != PH15_OK) {
+                print_error("pose %d cycle %d: %s (%s)\n", pose, k, ph15_status_name(st),
+                            ph15_cause_name(S.out.reject_cause));
+            }
+            assert_int_equal(st, PH15_OK);
+        }
+        assert_int_equal(ph15_set_mode(&S.c, PH15_NDOB_OFFLINE), PH15_OK);
+        assert_int_equal(offline_capture_tick(&S, q0, pose == 0), PH15_OK);
+        assert_int_equal(S.out.ndob_mode, PH15_NDOB_OFFLINE);
+        assert_int_equal((S.out.flags & PH15_FLAG_FHAT_INVALID) != 0u, pose == 0);
+        assert_int_equal(S.c.state.offline_f_valid, pose != 0);
+        ph15_copy3(S.out.tau_ndob, captured);
+        assert_true(t_bits_equal3(S.c.state.offline_c, captured));
+        for (k = 0; k < 100; ++k) { /* past the 50 ms blend */
+            assert_int_equal(offline_capture_tick(&S, q0, pose == 0), PH15_OK);
+        }
+        if (pose == 0) {
+            for (i = 0; i < 3; ++i) {
+                const double c = (double)captured[i];
+                assert_true(fabs((double)S.out.tau_comp[i] - c) <=
+                            4.0 * T_EPS * (fabs(c) + fabs((double)S.c.state.comp_from[i])));
+            }
+        }
+    }
+    print_message("CARTESIAN OFFLINE: a capture at a near-singular pose holds the joint "
+                  "torque (offline_f_valid 0); at the test pose the tip force is valid\n");
+}
+
 /* --- row 11: observer mode switches --------------------------------------------- */
 
 static void comp_target(const sim *s, ph15_real target[3]) {
@@ -2233,6 +2301,7 @@ int main(void) {
         cmocka_unit_test(test_row07_stall_rate_cap),
         cmocka_unit_test(test_row07_stall_euler_observer),
         cmocka_unit_test(test_row08_singular_static),
+        cmocka_unit_test(test_offline_cartesian_singular_capture),
         cmocka_unit_test(test_row08_singular_sweep),
         cmocka_unit_test(test_row09_joint_walls),
         cmocka_unit_test(test_row09_speed_limit),

@@ -371,6 +371,8 @@ typedef struct ph15_state {
     ph15_real offline_c[3]; /**< constant compensation of OFFLINE [N m] (JOINT frame) */
     ph15_real offline_f[3]; /**< the same as a tip force [N] (CARTESIAN frame): f_hat, or
                                  the detector's baseline in AUTO, at the switch */
+    int32_t offline_f_valid; /**< 0: offline_f was captured at a near-singular pose
+                                  (FHAT_INVALID): the CARTESIAN frame holds offline_c */
     ph15_real baseline[3];  /**< hands-on detector: f_hat baseline [N] */
     ph15_real baseline_tau[3]; /**< tau_NDOB baseline [N m] (OFFLINE capture in AUTO) */
     ph15_real dwell;        /**< [s] detector dwell timer */

@@ -354,6 +354,7 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("blend_t", R, None),
         ("offline_c", R, "3"),
         ("offline_f", R, "3"),
+        ("offline_f_valid", I32, None),
         ("baseline", R, "3"),
         ("baseline_tau", R, "3"),
         ("dwell", R, None),
