@@ -108,6 +108,8 @@ def step_seeds() -> dict[str, bytes]:
     seeds["auto_hold_hostqd"] = step_header(mode=3, flags=0b0011) + motion(60, 11)
     seeds["offline_euler_smooth"] = step_header(mode=2, flags=0b11000) + motion(40, 12)
     seeds["off_gravity_off_blend0"] = step_header(mode=0, flags=0b100100) + motion(40, 13)
+    seeds["offline_cartesian"] = step_header(mode=2, flags=0b10000000) + motion(40, 14)
+    seeds["auto_cartesian_hold"] = step_header(mode=3, flags=0b10000001) + motion(60, 15)
     seeds["mahi_perturbed"] = step_header(pset=1, seed=4242) + motion(40, 14)
     seeds["stiff_k500"] = step_header(k=0xFFFF, d=0xFFFF, q=(0, 0xFFFF, 0x8000)) + motion(40, 15)
     # every injection once, valid samples in between, then reset and mode requests

@@ -6,7 +6,8 @@
  *   h0  bit 0: RAW records (whole ph15_input from the bytes) instead of RANGED ones
  *   h1  law = V1 + h1 % 3          h2  ndob_mode = h2 % 4      h3  reference = h3 % 3
  *   h4  bit 0 HOLD reaction, 1 use_host_qd, 2 gravity_off, 3 Euler observer,
- *       4 reference smoothing (20 ms), 5 blend_time 0, 6 all max_*_cycles 0
+ *       4 reference smoothing (20 ms), 5 blend_time 0, 6 all max_*_cycles 0,
+ *       7 offline_frame CARTESIAN
  *   h5  bit 0 parameter set (cavusoglu2002 / mahi_cad), bit 7 ref_fault_reaction RAMP (else
  *       HOLD); h6..h7 seed of a +-30 % perturbation
  *       of p_model (0: none)
@@ -52,6 +53,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         cfg.max_stale_cycles = 0;
         cfg.max_dt_cycles = 0;
     }
+    cfg.offline_frame = (h4 & 128) ? PH15_OFFLINE_CARTESIAN : PH15_OFFLINE_JOINT;
     h5 = fz_u8(&r);
     cfg.ref_fault_reaction = (h5 & 128) ? PH15_REACT_RAMP : PH15_REACT_HOLD;
     seed = fz_u16(&r);
