@@ -62,9 +62,12 @@ void ph15_config_default(ph15_config *cfg) {
     set3(cfg->ndob_Mhat, PH15_R(1.0e-3), PH15_R(1.0e-3), PH15_R(1.0e-3)); /* Table I */
     set3(cfg->ndob_Y, PH15_R(9.58e-3), PH15_R(9.58e-3), PH15_R(9.58e-3)); /* Table I */
     cfg->ndob_discretization = PH15_NDOB_ZOH;
-    /* the paper's OFFLINE, a constant joint torque; CARTESIAN carries a tool's weight across
-     * poses (README: use it for tools heavier than the paper's 45 g) */
-    cfg->offline_frame = PH15_OFFLINE_JOINT;
+    /* OFFLINE holds the captured estimate as a tip force through each pose's J^T: a tool's
+     * weight stays compensated while the surgeon moves the scope. The literal constant
+     * joint torque (JOINT) misses part of it after a move and, in AUTO, can keep the
+     * detector OFFLINE while the arm sinks (a 0.3 kg tool lifted by 2 N with the pHRI gains
+     * fell to q_range; CARTESIAN: 13 mm drift, runtime/python/tests/test_offline_frame.py) */
+    cfg->offline_frame = PH15_OFFLINE_CARTESIAN;
     cfg->ndob_mode = PH15_NDOB_ONLINE;
     cfg->blend_time = PH15_R(0.05);
 

@@ -2001,12 +2001,22 @@ static void test_offline_cartesian_singular_capture(void **unused) {
 
 /* --- row 11: observer mode switches --------------------------------------------- */
 
+/* The compensation's target of the cycle just stepped (ph15.h): tau_NDOB (ONLINE), the
+ * captured joint torque offline_c (OFFLINE, JOINT frame, or CARTESIAN with an invalid
+ * capture), J^T offline_f with the cycle's J (OFFLINE, CARTESIAN), or 0 (OFF). */
 static void comp_target(const sim *s, ph15_real target[3]) {
+    const ph15_state *st = &s->c.state;
+    ph15_real offline[3];
     int i;
+    if (s->c.params.cfg.offline_frame == PH15_OFFLINE_CARTESIAN && st->offline_f_valid) {
+        ph15_mtv(st->model.J, st->offline_f, offline);
+    } else {
+        ph15_copy3(st->offline_c, offline);
+    }
     for (i = 0; i < 3; ++i) {
-        target[i] = s->c.state.mode_active == PH15_NDOB_ONLINE    ? s->out.tau_ndob[i]
-                    : s->c.state.mode_active == PH15_NDOB_OFFLINE ? s->c.state.offline_c[i]
-                                                                  : PH15_R(0.0);
+        target[i] = st->mode_active == PH15_NDOB_ONLINE    ? s->out.tau_ndob[i]
+                    : st->mode_active == PH15_NDOB_OFFLINE ? offline[i]
+                                                           : PH15_R(0.0);
     }
 }
 
@@ -2016,8 +2026,9 @@ static void comp_target(const sim *s, ph15_real target[3]) {
  * OFFLINE captures the current estimate, the compensation is bit-identical across the
  * switch cycle and then moves by at most |target - from| dt / blend_time + |d target|
  * per cycle (linear blend), BLENDING is flagged for blend_time, and the torque changes by
- * <= dtau_max dt every cycle. */
-static void test_row11_mode_switch_bumpless(void **unused) {
+ * <= dtau_max dt every cycle. In both OFFLINE frames (the target of the CARTESIAN frame,
+ * J^T f_c, moves with the pose; the JOINT one is constant). */
+static void row11_mode_switch_bumpless(int32_t frame) {
     static const int32_t modes[6] = {PH15_NDOB_OFFLINE, PH15_NDOB_ONLINE, PH15_NDOB_OFF,
                                      PH15_NDOB_ONLINE, PH15_NDOB_OFFLINE, PH15_NDOB_OFF};
     ph15_config cfg;
@@ -2025,8 +2036,8 @@ static void test_row11_mode_switch_bumpless(void **unused) {
     const double dw = (double)T_DT / 0.05;
     double worst = 0.0, min_speed = 1e9;
     int m, k, i;
-    (void)unused;
     ph15_config_default(&cfg);
+    cfg.offline_frame = frame;
     memcpy(p, cfg.p_model, sizeof(p));
     p[PH15_P_PAYLOAD_MASS] = PH15_R(0.1); /* unknown to the controller */
     t_lump(p, pi);
@@ -2080,8 +2091,15 @@ static void test_row11_mode_switch_bumpless(void **unused) {
         }
     }
     assert_true(min_speed > 1.0);
-    print_message("row 11: switches at >= %.1f rad/s; largest per-cycle compensation change = "
-                  "%.3f of the unblended jump\n", min_speed, worst);
+    print_message("row 11 (%s frame): switches at >= %.1f rad/s; largest per-cycle "
+                  "compensation change = %.3f of the unblended jump\n",
+                  frame == PH15_OFFLINE_CARTESIAN ? "CARTESIAN" : "JOINT", min_speed, worst);
+}
+
+static void test_row11_mode_switch_bumpless(void **unused) {
+    (void)unused;
+    row11_mode_switch_bumpless(PH15_OFFLINE_JOINT);
+    row11_mode_switch_bumpless(PH15_OFFLINE_CARTESIAN);
 }
 
 /* --- row 12: impedance changes -------------------------------------------------- */

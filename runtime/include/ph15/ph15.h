@@ -101,10 +101,11 @@ typedef enum ph15_ndob_discretization {
 
 /** How PH15_NDOB_OFFLINE holds the compensation captured at the switch. */
 typedef enum ph15_offline_frame {
-    PH15_OFFLINE_JOINT = 0,    /**< constant joint torque c (Sec. IV read literally; default) */
+    PH15_OFFLINE_JOINT = 0,    /**< constant joint torque c (Sec. IV read literally) */
     PH15_OFFLINE_CARTESIAN = 1 /**< constant tip force f_c: J(q)^T f_c at every pose, so a
                                     tool's weight stays compensated while a hand moves the
-                                    scope to another pose (beyond the paper) */
+                                    scope to another pose (default; Sec. IV's "an
+                                    appropriate constant gravity" of the tool) */
 } ph15_offline_frame;
 
 /** Source of the desired motion x_d, xd_d, xdd_d. */
@@ -186,7 +187,7 @@ typedef struct ph15_config {
     int32_t ndob_discretization; /**< ph15_ndob_discretization */
     int32_t ndob_mode;        /**< initial ph15_ndob_mode */
     ph15_real blend_time;     /**< [s] compensation blend on every mode switch (bumpless) */
-    int32_t offline_frame;    /**< ph15_offline_frame of PH15_NDOB_OFFLINE (default JOINT) */
+    int32_t offline_frame;    /**< ph15_offline_frame of PH15_NDOB_OFFLINE (default CARTESIAN) */
 
     /* hands-on detector (PH15_NDOB_AUTO): |f_hat - f_baseline| with hysteresis + dwell;
      * after a reset or a switch to AUTO the baselines first follow the estimate for

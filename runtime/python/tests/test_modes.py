@@ -31,13 +31,17 @@ SWITCHES = ((1.2345, M.OFFLINE), (2.0712, M.ONLINE), (2.9003, M.OFF), (2.9251, M
 T_END = 4.0
 
 
-def test_mode_switches_bumpless_mid_motion(plant_model, proof):
+@pytest.mark.parametrize("frame", list(binding.OfflineFrame), ids=lambda f: f.name)
+def test_mode_switches_bumpless_mid_motion(frame, plant_model, proof):
     """During the eq.-12 circle (law V2, NDOB ONLINE, unmodelled 22 g payload), switching
     ONLINE→OFFLINE→ONLINE→OFF→ONLINE (one switch mid-blend) never steps the torque: every
     per-cycle change stays within dtau_max·dt without the rate limiter acting, and the
     compensation moves at most (dt/blend_time)|target − from| + |Δtarget| per cycle, starting
-    from exactly the value applied before the switch."""
+    from exactly the value applied before the switch. In both OFFLINE frames: the target is
+    the estimate captured at the switch (JOINT) or J(q)ᵀ times the f̂ captured then, with J
+    from the generated model at each cycle's q (CARTESIAN)."""
     cfg = binding.Controller.config_default()
+    cfg.offline_frame = frame
     cfg.reference = binding.Reference.CIRCLE
     c = binding.Controller(cfg)
     plant = plant_model.plant(support.pvec("cavusoglu2002", payload=PAYLOAD), np.zeros(3))
@@ -50,6 +54,7 @@ def test_mode_switches_bumpless_mid_motion(plant_model, proof):
                 ctrl.set_mode(mode)
                 ticks.append(k)
 
+    model = plant_model.plant(support.pvec("cavusoglu2002"), np.zeros(3))  # J(q) only
     log = sim.simulate(c, plant, round(T_END / DT), on_tick=on_tick)
     assert np.all(log.status == binding.Status.OK) and len(ticks) == len(SWITCHES)
     tau, comp, nd = (log.out[n] for n in ("tau", "tau_comp", "tau_ndob"))
@@ -67,8 +72,12 @@ def test_mode_switches_bumpless_mid_motion(plant_model, proof):
         assert np.array_equal(comp[ks], frm)  # the switch cycle applies the old value
         if mode == M.ONLINE:
             target = nd[ks - 1:end]
-        elif mode == M.OFFLINE:
+        elif mode == M.OFFLINE and frame == binding.OfflineFrame.JOINT:
             target = np.repeat(nd[ks][None, :], end - ks + 1, axis=0)  # c captured now
+        elif mode == M.OFFLINE:
+            f_c = log.out["f_hat"][ks]  # the tip force captured now
+            target = np.array([model.terms(log.q_meas[j], np.zeros(3))[1].T @ f_c
+                               for j in range(ks - 1, end)])
         else:
             target = np.zeros((end - ks + 1, 3))
         k = np.arange(ks, end)
