@@ -164,7 +164,8 @@ void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
     if (want != s->mode_active) {
         ph15_mode_switch(p, s, want, tau_ndob, f_hat, fhat_valid);
     }
-    if (cfg->offline_frame == PH15_OFFLINE_CARTESIAN && s->offline_f_valid) {
+    if (s->mode_active == PH15_NDOB_OFFLINE && cfg->offline_frame == PH15_OFFLINE_CARTESIAN &&
+        s->offline_f_valid) {
         /* the captured tip force through this pose's J^T (well defined at any pose: only
          * J^-T, not J^T, degrades near a singularity): a tool's weight is a constant force
          * at the tip, and the joint torque that carries it changes with the pose */
