@@ -7,6 +7,7 @@ and measurements (``make verify`` prints it; it is also written to build/verify_
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -15,6 +16,12 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 REPORT_PATH = REPO / "build" / "verify_report.md"
+#: With PH15_STRICT_SKIPS=1 (set by .ci/run, which installs every tool the tests need) a
+#: skipped test fails: a missing compiler or tool must not turn a check into a silent pass.
+#: The one allowed skip is a kernel on which ThreadSanitizer cannot map its shadow memory
+#: even without ASLR (nothing the machine set-up can install).
+STRICT_SKIPS = os.environ.get("PH15_STRICT_SKIPS") == "1"
+ALLOWED_SKIPS = ("ThreadSanitizer cannot start here",)
 
 
 @dataclass
@@ -58,6 +65,11 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):  # type: ignore[no-untyped-def]
     outcome = yield
     rep = outcome.get_result()
+    if STRICT_SKIPS and rep.skipped and not hasattr(rep, "wasxfail"):
+        reason = str(rep.longrepr[2]) if isinstance(rep.longrepr, tuple) else str(rep.longrepr)
+        if not any(a in reason for a in ALLOWED_SKIPS):
+            rep.outcome = "failed"
+            rep.longrepr = f"skipped under PH15_STRICT_SKIPS=1 (.ci/run): {reason}"
     entry = _ENTRIES.get(item.nodeid)
     if entry is None:
         return
