@@ -18,6 +18,19 @@ class PlantModel:
     def lump(self, p: Any) -> Any:
         return self._cm.lump(p)[0]
 
+    def missing_gravity(self, tool_kg: float, q: Any, set_name: str = "cavusoglu2002") -> Any:
+        """g_model(q) - g_true(q): the gravity torque of a tip tool of tool_kg that the
+        controller's model (the set without payload) does not know, from the generated model
+        evaluated with and without the tool."""
+        import numpy as np
+
+        from verify import support
+
+        z = np.zeros(3)
+        g_true = self.plant(support.pvec(set_name, payload=tool_kg), q).terms(q, z)[5]
+        g_model = self.plant(support.pvec(set_name), q).terms(q, z)[5]
+        return g_model - g_true
+
     def plant(self, p: Any, q0: Any, substeps: int = 1) -> Any:
         import closed_loop as sim
 

@@ -50,14 +50,6 @@ def _run(plant_model, frame: int):
     return log, cfg, c, captured
 
 
-def _missing(plant_model, q: np.ndarray) -> np.ndarray:
-    """g_model(q) - g_true(q): the gravity torque of the tool the model does not know."""
-    z = np.zeros(3)
-    g_true = plant_model.plant(support.pvec("cavusoglu2002", payload=TOOL_KG), q).terms(q, z)[5]
-    g_model = plant_model.plant(support.pvec("cavusoglu2002"), q).terms(q, z)[5]
-    return g_model - g_true
-
-
 @pytest.fixture(scope="module")
 def runs(plant_model):
     return {f: _run(plant_model, f) for f in binding.OfflineFrame}
@@ -72,7 +64,7 @@ def test_tool_weight_is_a_tip_force(plant_model, runs, proof):
     for k in range(0, len(log.t), 250):
         q = log.q[k]
         J = plant_model.plant(support.pvec("cavusoglu2002"), q).terms(q, np.zeros(3))[1]
-        m = _missing(plant_model, q)
+        m = plant_model.missing_gravity(TOOL_KG, q)
         worst = max(worst, float(np.abs(m - J.T @ f_w).max() / np.abs(m).max()))
     assert worst <= 1e-12
     proof.record(f"g_model - g_true = J^T f_w to {worst:.1e} (relative) along the whole run")
@@ -120,7 +112,7 @@ def test_cartesian_offline_carries_the_tool_across_poses(plant_model, runs, proo
         lg = runs[frame][0]
         s = np.nonzero(np.diff(lg.out["ndob_mode"]))[0] + 1
         k_end = s[1] - 1  # the last OFFLINE cycle
-        m = _missing(plant_model, lg.q[k_end])
+        m = plant_model.missing_gravity(TOOL_KG, lg.q[k_end])
         return float(np.abs(lg.out["tau_comp"][k_end] - m).max() / np.abs(m).max())
 
     def drift(frame):

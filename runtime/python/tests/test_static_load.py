@@ -109,11 +109,7 @@ def test_start_in_auto_with_unknown_tool_stays_online(payload, plant_model, proo
     fhat = float(np.linalg.norm(log.out["f_hat"][-1]))
     assert fhat > float(cfg.handson_on_N)  # the tool alone exceeds the on-threshold
     q_end, qd_end = log.q[-1], log.qd[-1]
-    g_true = plant_model.plant(support.pvec("cavusoglu2002", payload=payload), q_end).terms(
-        q_end, np.zeros(3))[5]
-    g_model = plant_model.plant(support.pvec("cavusoglu2002"), q_end).terms(
-        q_end, np.zeros(3))[5]
-    missing = g_model - g_true
+    missing = plant_model.missing_gravity(payload, q_end)
     err = float(np.abs(log.out["tau_ndob"][-1] - missing).max())
     assert err <= 1e-3 * float(np.abs(missing).max())
     assert float(np.abs(qd_end).max()) < 1e-3
@@ -165,11 +161,7 @@ def test_auto_after_a_tool_change_under_the_hand_needs_rearming(plant_model, pro
     assert not np.any(hands[k_rearm:])
     assert np.all(modes[k_rearm:] == binding.NdobMode.ONLINE)
     q_end = log.q[-1]
-    g_true = plant_model.plant(support.pvec("cavusoglu2002", payload=0.10), q_end).terms(
-        q_end, np.zeros(3))[5]
-    g_model = plant_model.plant(support.pvec("cavusoglu2002"), q_end).terms(
-        q_end, np.zeros(3))[5]
-    missing = g_model - g_true
+    missing = plant_model.missing_gravity(0.10, q_end)
     err = float(np.abs(log.out["tau_ndob"][-1] - missing).max())
     assert err <= 1e-3 * float(np.abs(missing).max())
     proof.record(f"tool 0.05 -> 0.10 kg under the hand: OFFLINE from the push until the "
