@@ -66,7 +66,8 @@ def condition3(ndob: int, duration: float = 10.0, push: bool = True) -> Scenario
 
 def test_rk4_step_halving_converged(proof):
     """Halving the RK4 step (10 -> 20 substeps per 1 ms tick) changes RMS error, max error,
-    final position and peak torque of 5 s of Condition 1 case 11 by less than 1e-6 relative."""
+    final position and peak torque of 5 s of Condition 1 case 11 by less than 1e-15 relative:
+    at 10 kHz the RK4 error is already below roundoff (the README's claim)."""
     sc = engine.condition1_case11(5.0)
     a = engine.run(with_plant(sc, integrator="rk4", substeps=10))
     b = engine.run(with_plant(sc, integrator="rk4", substeps=20))
@@ -80,7 +81,7 @@ def test_rk4_step_halving_converged(proof):
                  + f"; max |dq| {np.abs(a.q_true - b.q_true).max():.1e} rad")
     assert np.all(a.status == 0) and np.all(a.fault == 0)
     for k, v in rel.items():
-        assert v < 1e-6, k
+        assert v < 1e-15, k
 
 
 def test_dopri5_agrees_with_rk4(proof):
