@@ -23,13 +23,17 @@
  *       dt in [dt_min, dt_max], |dq| <= v_max dt, device ok) never faults, except for the
  *       documented frozen-encoder detection (q bit-identical under torque);
  *   P6  ph15_set_mode returns PH15_OK for the four modes and PH15_ERR_ARG otherwise;
- *       ph15_reset returns PH15_OK for a plausible q.
+ *       ph15_reset returns PH15_OK for a plausible q;
+ *   P7  for those statuses every real of ph15_output is finite, whatever the input held
+ *       (an input value the runtime does not validate must reach no output: V3 once
+ *       reported a NaN xd_d from a PH15_OK cycle).
  *
  * Record layout (RANGED, FZ_REC bytes): sel, aux, dt(2), dq(3x2), qd(3x2), x_d(3x2),
  * xd_d(3x2), xdd_d(3x2). sel % 32 picks the kind: 0..15 a valid sample; 16..26 one injected
  * fault (NaN/Inf/out-of-range q, encoder jump, stale id, reordered id, bad dt, device error,
- * bad host qd, bad reference); 22 a sample-id gap (valid); 27 set_mode; 28 reset; 29 subnormal
- * q offsets (valid); 30 dt at an exact bound (valid); 31 a frozen (bit-identical) q (valid).
+ * bad host qd, bad reference: x_d NaN or out of range, or a NaN/Inf/huge xd_d or xdd_d);
+ * 22 a sample-id gap (valid); 27 set_mode; 28 reset; 29 subnormal q offsets (valid); 30 dt
+ * at an exact bound (valid); 31 a frozen (bit-identical) q (valid).
  * RAW records are sizeof(ph15_input) bytes copied into the input as they are.
  */
 #ifndef PH15_FUZZ_DRIVER_H
@@ -43,9 +47,11 @@
 #ifdef PH15_USE_FLOAT
 #define FZ_TAU_TOL 2e-6 /* float rounding of tau_prev +- dtau_max dt and of the dt sums */
 #define FZ_REAL_MIN FLT_MIN
+#define FZ_REAL_MAX FLT_MAX
 #else
 #define FZ_TAU_TOL 1e-12
 #define FZ_REAL_MIN DBL_MIN
+#define FZ_REAL_MAX DBL_MAX
 #endif
 
 #define FZ_REC 34
@@ -85,7 +91,7 @@ static inline void fz_drv_reset_oracle(fz_drv *d) {
     d->valid_stream = 1;
 }
 
-/* check P1..P5 for one ph15_step result */
+/* check P1..P5 and P7 for one ph15_step result */
 static inline void fz_check_step(fz_drv *d, const ph15_input *in, ph15_status st,
                                  const ph15_output *out, int valid_kind, int kind) {
     const ph15_config *cfg = d->cfg;
@@ -101,6 +107,16 @@ static inline void fz_check_step(fz_drv *d, const ph15_input *in, ph15_status st
         FZ_CHECK(fabs(t) <= lim * (1.0 + FZ_TAU_TOL) + FZ_TAU_TOL,
                  "step %d (kind %d, %s): |tau[%d]| = %.17g > tau_max %.17g", d->steps, kind,
                  ph15_status_name(st), i, t, lim);
+    }
+    {
+        /* P7: the reals of ph15_output are its leading members, up to flags */
+        const ph15_real *r = (const ph15_real *)(const void *)out;
+        const size_t n = offsetof(ph15_output, flags) / sizeof(ph15_real);
+        size_t k;
+        for (k = 0; k < n; ++k) {
+            FZ_CHECK(isfinite(r[k]), "step %d (kind %d, %s): output real #%u = %g not finite",
+                     d->steps, kind, ph15_status_name(st), (unsigned)k, (double)r[k]);
+        }
     }
     if (st == PH15_REJECTED) {
         FZ_CHECK(out->reject_cause > PH15_CAUSE_NONE && out->reject_cause < PH15_CAUSE_COUNT,
@@ -166,7 +182,7 @@ static inline int fz_drv_ranged(fz_drv *d, fz_reader *r) {
     ph15_output out;
     ph15_status st;
     uint8_t sel, aux;
-    int kind, j, i, valid_kind = 1;
+    int kind, j, i, valid_kind = 1, ref_rate_only = 0;
     double dt, a;
     if (fz_left(r) < 2) {
         return 0;
@@ -254,7 +270,20 @@ static inline int fz_drv_ranged(fz_drv *d, fz_reader *r) {
         valid_kind = 0;
         break;
     case 26: /* bad reference (only looked at with PH15_REF_INPUT) */
-        if (aux & 8) {
+        if (aux & 16) {
+            /* a non-finite or huge velocity or acceleration reference: V3 does not read
+             * them (ph15.h PH15_LAW_V3), so there they are a valid sample that must reach
+             * no output (P7) */
+            const ph15_real v = (aux & 64) ? (ph15_real)NAN
+                                : (aux & 128) ? (ph15_real)((aux & 8) ? -INFINITY : INFINITY)
+                                              : (ph15_real)FZ_REAL_MAX;
+            if (aux & 32) {
+                in.xdd_d[j] = v;
+            } else {
+                in.xd_d[j] = v;
+            }
+            ref_rate_only = 1;
+        } else if (aux & 8) {
             in.x_d[j] = (ph15_real)NAN;
         } else {
             in.xd_d[j] = (ph15_real)((double)cfg->ref_vel_limit * 1.5);
@@ -293,8 +322,9 @@ static inline int fz_drv_ranged(fz_drv *d, fz_reader *r) {
     default:
         break;
     }
-    if (cfg->reference != PH15_REF_INPUT && kind == 26) {
-        valid_kind = 1; /* the reference fields are not read */
+    if (kind == 26 && (cfg->reference != PH15_REF_INPUT ||
+                       (ref_rate_only && cfg->law == PH15_LAW_V3))) {
+        valid_kind = 1; /* the reference fields are not read (or not these, by V3) */
     }
     if (!(cfg->use_host_qd && in.qd_valid) && kind == 25) {
         valid_kind = 1;

@@ -17,10 +17,11 @@
  *   C3  on PH15_OK, the negative statuses are the documented ones (step before reset ->
  *       PH15_ERR_STATE, NULL arguments -> PH15_ERR_NULL, reset at a NaN q -> PH15_ERR_ARG),
  *       ph15_reset at the middle of the joint box succeeds (P6), and every step
- *       keeps P1..P4 of fuzz_driver.h: an accepted configuration never leads to a crash, a
- *       sanitizer report, or a non-finite / out-of-limit / too-fast torque. (P5, "a valid
- *       sample stream never faults", is not asserted here: a configuration may legitimately
- *       make the model overflow, which latches PH15_CAUSE_NUMERIC.)
+ *       keeps P1..P4 and P7 of fuzz_driver.h: an accepted configuration never leads to a
+ *       crash, a sanitizer report, a non-finite / out-of-limit / too-fast torque or any
+ *       non-finite output. (P5, "a valid sample stream never faults", is not asserted
+ *       here: a configuration may legitimately make the model overflow, which latches
+ *       PH15_CAUSE_NUMERIC.)
  */
 #include <float.h>
 #include <stddef.h>

@@ -13,7 +13,7 @@
  *       of p_model (0: none)
  *   h8..h9 K = k I, k in [0, 500] N/m       h10..h11 D = d I, d in [0, 30] N s/m
  *   h12..h17 reset q (3 x 16 bits) in the device joint box
- * The configuration is valid by construction: ph15_init must accept it. Properties P1..P6
+ * The configuration is valid by construction: ph15_init must accept it. Properties P1..P7
  * of fuzz_driver.h are checked after every call.
  */
 #include "fuzz_driver.h"

@@ -43,6 +43,15 @@ void ph15_reference_eval(const ph15_params *p, ph15_state *s, const ph15_input *
             xd_d[i] = ramping ? span / T : PH15_R(0.0);
             xdd_d[i] = PH15_R(0.0);
         }
+    } else if (cfg->law == PH15_LAW_V3) {
+        /* eq. 6 uses x_d only: ph15_check_input does not validate xd_d and xdd_d for V3,
+         * so they must not enter any arithmetic or the output (a NaN there once came out
+         * of a PH15_OK cycle as out->xd_d, and through the smoothing filter as xdd_d) */
+        ph15_copy3(in->x_d, x_d);
+        for (i = 0; i < 3; ++i) {
+            xd_d[i] = PH15_R(0.0);
+            xdd_d[i] = PH15_R(0.0);
+        }
     } else {
         ph15_copy3(in->x_d, x_d);
         ph15_copy3(in->xd_d, xd_d);

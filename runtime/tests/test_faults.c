@@ -536,6 +536,50 @@ static void test_row02_reference(void **unused) {
     }
 }
 
+/* Claim (row 2 with law V3; ph15.h PH15_LAW_V3): eq. 6 uses x_d only, so with
+ * PH15_REF_INPUT the input's xd_d and xdd_d are not validated; whatever they hold (NaN,
+ * Inf, 1e308, finite values), every cycle is PH15_OK, every real of the output is finite,
+ * the output reports xd_d = xdd_d = 0 (without smoothing), and every output is bit for bit
+ * that of a twin fed xd_d = xdd_d = 0: the values reach no arithmetic. With the reference
+ * smoothing on, the same (the filter is fed x_d only). Before the fix a NaN xd_d came out
+ * of a PH15_OK cycle as out->xd_d, and through the smoothing filter as out->xdd_d. */
+static void test_row02_v3_ignores_the_velocity_reference(void **unused) {
+    static sim a, b;
+    const ph15_real junk[5] = {t_qnan(), t_inf(), -t_inf(), T_BIG, PH15_R(0.3)};
+    int smooth, k, i;
+    (void)unused;
+    for (smooth = 0; smooth <= 1; ++smooth) {
+        ph15_config cfg;
+        ph15_real pi[PH15_NPI];
+        loaded_config(&cfg, pi);
+        cfg.law = PH15_LAW_V3;
+        cfg.ref_smoothing_tau = smooth ? PH15_R(0.2) : PH15_R(0.0);
+        assert_int_equal(sim_init(&a, &cfg, t_pose(), pi), PH15_OK);
+        assert_int_equal(sim_init(&b, &cfg, t_pose(), pi), PH15_OK);
+        a.ref_R = b.ref_R = PH15_R(0.02);
+        a.ref_w = b.ref_w = PH15_R(6.283185307179586);
+        for (k = 0; k < 500; ++k) {
+            sim_prepare(&a);
+            sim_prepare(&b);
+            for (i = 0; i < 3; ++i) {
+                a.in.xd_d[i] = junk[(k + i) % 5];
+                a.in.xdd_d[i] = junk[(k + i + 2) % 5];
+                b.in.xd_d[i] = PH15_R(0.0);
+                b.in.xdd_d[i] = PH15_R(0.0);
+            }
+            assert_int_equal(sim_commit(&a), PH15_OK);
+            assert_int_equal(sim_commit(&b), PH15_OK);
+            assert_true(t_output_finite(&a.out));
+            assert_memory_equal(&a.out, &b.out, sizeof(a.out));
+            if (!smooth) {
+                for (i = 0; i < 3; ++i) {
+                    assert_true(a.out.xd_d[i] == PH15_R(0.0) && a.out.xdd_d[i] == PH15_R(0.0));
+                }
+            }
+        }
+    }
+}
+
 /* --- row 3: encoder jumps ------------------------------------------------------- */
 
 static ph15_real jump_bound(const ph15_config *cfg, int j) {
@@ -2509,6 +2553,7 @@ int main(void) {
         cmocka_unit_test(test_row01_q_subnormal_accepted),
         cmocka_unit_test(test_row02_host_qd),
         cmocka_unit_test(test_row02_reference),
+        cmocka_unit_test(test_row02_v3_ignores_the_velocity_reference),
         cmocka_unit_test(test_row03_encoder_glitch),
         cmocka_unit_test(test_row03_encoder_jump_persistent),
         cmocka_unit_test(test_row04_stale),

@@ -82,7 +82,9 @@ typedef enum ph15_status {
 typedef enum ph15_law {
     PH15_LAW_V1 = 1, /**< eq. 3 */
     PH15_LAW_V2 = 2, /**< eq. 5 */
-    PH15_LAW_V3 = 3  /**< eq. 6 (set-point: uses x_d only; xd_d, xdd_d ignored) */
+    PH15_LAW_V3 = 3  /**< eq. 6 (set-point: uses x_d only; with PH15_REF_INPUT the
+                          input's xd_d, xdd_d are ignored, not validated, and reported
+                          as 0 in the output, before any smoothing) */
 } ph15_law;
 
 /** NDOB compensation modes (Fig. 1, Sec. IV). The observer always runs. */
