@@ -223,6 +223,7 @@ typedef struct options {
 typedef struct shadow {
     ph15_record r[SHADOW_LEN];
     uint64_t n; /* entries since reset */
+    ph15_real ndob_ok[3]; /* out.tau_ndob of the last PH15_OK cycle since reset (0 if none) */
 } shadow;
 
 typedef struct counters {
@@ -661,8 +662,7 @@ static void param_cycle_boundary(const options *o, ph15_controller *ctl, uint64_
     }
 }
 
-static void shadow_push(const ph15_input *in, ph15_status st, const ph15_output *out,
-                        const ph15_controller *c) {
+static void shadow_push(const ph15_input *in, ph15_status st, const ph15_output *out) {
     ph15_record *r = &SH.r[SH.n % SHADOW_LEN];
     memset(r, 0, sizeof(*r));
     r->sample_id = in->sample_id;
@@ -672,11 +672,12 @@ static void shadow_push(const ph15_input *in, ph15_status st, const ph15_output 
     r->dt = in->dt;
     memcpy(r->q, in->q, sizeof(r->q));
     memcpy(r->tau, out->tau, sizeof(r->tau));
-    if (st == PH15_REJECTED) {
-        memcpy(r->tau_ndob, c->state.z, sizeof(r->tau_ndob));
-    } else {
-        memcpy(r->tau_ndob, out->tau_ndob, sizeof(r->tau_ndob));
+    /* ph15.h ph15_record: the cycle's estimate; for a rejected or faulted cycle (no
+     * observer update) the last accepted cycle's, taken here from the outputs */
+    if (st == PH15_OK) {
+        memcpy(SH.ndob_ok, out->tau_ndob, sizeof(SH.ndob_ok));
     }
+    memcpy(r->tau_ndob, SH.ndob_ok, sizeof(r->tau_ndob));
     SH.n += 1u;
 }
 
@@ -1232,7 +1233,7 @@ int main(int argc, char **argv) {
         }
         plant_hash = fnv1a(plant_hash, q_true, sizeof(q_true));
         C.status[st] += 1u;
-        shadow_push(&in, st, &out, &ctl);
+        shadow_push(&in, st, &out);
         if (!(active && inj.type == INJ_STALE)) {
             last_in = in; /* the last sample handed over (a frozen q stays frozen) */
         }
@@ -1453,6 +1454,7 @@ int main(int argc, char **argv) {
                 }
                 ref.t_reset = t;
                 SH.n = 0u;
+                memset(SH.ndob_ok, 0, sizeof(SH.ndob_ok));
                 memset(&out, 0, sizeof(out));
                 faulted = 0;
                 fault_cause = PH15_CAUSE_NONE;

@@ -144,7 +144,7 @@ PH15_NOINLINE static ph15_status fault_reaction(const ph15_params *p, ph15_state
     ph15_copy3(qd, out->qd);
     out->flags = flags;
     fill_common(s, out);
-    ph15_record_push(s, in, PH15_FAULTED, s->fault, flags, tau, out->tau_ndob);
+    ph15_record_push(s, in, PH15_FAULTED, s->fault, flags, tau, s->tau_ndob_last);
     return PH15_FAULTED;
 }
 
@@ -188,7 +188,7 @@ static ph15_status reject(const ph15_params *p, ph15_state *s, const ph15_input 
     out->reject_cause = cause;
     out->flags = flags;
     fill_common(s, out);
-    ph15_record_push(s, in, PH15_REJECTED, cause, flags, s->tau_prev, s->z);
+    ph15_record_push(s, in, PH15_REJECTED, cause, flags, s->tau_prev, s->tau_ndob_last);
     return PH15_REJECTED;
 }
 
@@ -290,6 +290,7 @@ PH15_NOINLINE static int32_t run_cycle(const ph15_params *p, ph15_state *s,
         s->g_hold[i] = cfg->gravity_off ? PH15_R(0.0) : m->g[i];
     }
     ph15_copy3(tau, s->tau_prev);
+    ph15_copy3(out->tau_ndob, s->tau_ndob_last);
     ph15_copy3(in->q, s->q_prev);
     s->last_id = in->sample_id;
     s->dt_pending = PH15_R(0.0);

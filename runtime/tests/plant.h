@@ -304,6 +304,12 @@ typedef struct sim {
     /* test-side log of every cycle since the last reset, to check the fault record */
     ph15_record log[128];
     uint32_t n_log;     /* cycles logged since reset (log index = n_log % 128) */
+    ph15_real ndob_ok[3]; /* out.tau_ndob of the last PH15_OK cycle since reset (0 if none):
+                             what ph15.h says the record keeps for a rejected/faulted cycle */
+    ph15_real q_valid[3]; /* the "last valid state" whose gravity PH15_REACT_HOLD holds
+                             (ph15.h): the reset q, then the q of every PH15_OK cycle and of
+                             every cycle under a latched HOLD fault whose sample passed the
+                             state checks (all but the reference ones) */
 } sim;
 
 #define SIM_LOG_LEN 128u
@@ -349,6 +355,7 @@ static inline ph15_status sim_init(sim *s, const ph15_config *cfg, const ph15_re
     s->dt = T_DT;
     t_model(s->c.params.pi_model, q0, zero, &m);
     ph15_copy3(m.x, s->x0);
+    ph15_copy3(q0, s->q_valid);
     return ph15_reset(&s->c, q0, s->id);
 }
 
@@ -357,6 +364,8 @@ static inline ph15_status sim_reset(sim *s) {
     ph15_real q[3];
     sim_measure(s, q);
     s->n_log = 0u;
+    memset(s->ndob_ok, 0, sizeof(s->ndob_ok));
+    ph15_copy3(q, s->q_valid);
     memset(&s->out, 0, sizeof(s->out));
     return ph15_reset(&s->c, q, s->id);
 }
@@ -378,10 +387,19 @@ static inline void sim_prepare(sim *s) {
 /* Step the controller with s->in, then advance the plant by s->dt under the output
  * torque (zero-order hold until the next sample). */
 static inline ph15_status sim_commit(sim *s) {
+    const int hold = s->c.state.fault != PH15_CAUSE_NONE &&
+                     ph15_fault_reaction_of(&s->c.params.cfg, s->c.state.fault) ==
+                         PH15_REACT_HOLD;
+    const int32_t c_in = ph15_check_input(&s->c.params, &s->c.state, &s->in);
+    const int state_ok = c_in == PH15_CAUSE_NONE || c_in == PH15_CAUSE_REF_NONFINITE ||
+                         c_in == PH15_CAUSE_REF_RANGE;
     ph15_status st;
     ph15_record *r;
     s->prev = s->out;
     st = ph15_step(&s->c, &s->in, &s->out);
+    if (st == PH15_OK || (st == PH15_FAULTED && hold && state_ok)) {
+        ph15_copy3(s->in.q, s->q_valid);
+    }
     s->id = s->in.sample_id;
     if (st == PH15_OK || st == PH15_REJECTED || st == PH15_FAULTED) {
         r = &s->log[s->n_log % SIM_LOG_LEN];
@@ -393,6 +411,10 @@ static inline ph15_status sim_commit(sim *s) {
         r->dt = s->in.dt;
         ph15_copy3(s->in.q, r->q);
         ph15_copy3(s->out.tau, r->tau);
+        if (st == PH15_OK) {
+            ph15_copy3(s->out.tau_ndob, s->ndob_ok);
+        }
+        ph15_copy3(s->ndob_ok, r->tau_ndob);
         s->n_log += 1u;
     }
     s->t += s->dt;

@@ -147,8 +147,10 @@ static void expect_single_reject(const sim *warm, int tgt, int j, ph15_real v, i
 }
 
 /* The fault record: ph15_record_copy returns the last <= 50 cycles oldest first, equal
- * (sample id, status, cause, dt, q, tau bit for bit) to what the test logged, ending with
- * the faulting cycle (status PH15_FAULTED, the fault's cause). */
+ * (sample id, status, cause, flags, dt, q, tau, tau_ndob bit for bit) to what the test
+ * logged from the inputs and outputs (plant.h sim_commit: tau_ndob of a rejected or faulted
+ * cycle = the last PH15_OK output's), ending with the faulting cycle (status PH15_FAULTED,
+ * the fault's cause). */
 static void check_record_at_fault(const sim *s, uint32_t fault_index) {
     ph15_record rec[PH15_RECORD_LEN + 4];
     const int32_t n = ph15_record_copy(&s->c.state, rec, PH15_RECORD_LEN + 4);
@@ -160,8 +162,9 @@ static void check_record_at_fault(const sim *s, uint32_t fault_index) {
         const uint32_t at = fault_index - (uint32_t)(n - 1) + (uint32_t)i;
         const ph15_record *e = &s->log[at % SIM_LOG_LEN];
         if (rec[i].sample_id != e->sample_id || rec[i].status != e->status ||
-            rec[i].cause != e->cause || memcmp(&rec[i].dt, &e->dt, sizeof(e->dt)) != 0 ||
-            !t_bits_equal3(rec[i].q, e->q) || !t_bits_equal3(rec[i].tau, e->tau)) {
+            rec[i].cause != e->cause || rec[i].flags != e->flags ||
+            memcmp(&rec[i].dt, &e->dt, sizeof(e->dt)) != 0 || !t_bits_equal3(rec[i].q, e->q) ||
+            !t_bits_equal3(rec[i].tau, e->tau) || !t_bits_equal3(rec[i].tau_ndob, e->tau_ndob)) {
             print_error("record[%d]: id %u status %d cause %d; logged id %u status %d cause %d\n",
                         (int)i, (unsigned)rec[i].sample_id, (int)rec[i].status, (int)rec[i].cause,
                         (unsigned)e->sample_id, (int)e->status, (int)e->cause);
@@ -243,7 +246,7 @@ static void check_reaction(sim *s, int tgt, int j, ph15_real v, int cycles) {
         budget[i] = -t_abs(s->out.tau[i]);
     }
     for (k = 1; k <= cycles; ++k) {
-        ph15_real prev[3], target[3], g_last[3];
+        ph15_real prev[3], target[3], q_held[3];
         double dt_eff;
         int valid;
         ph15_status st;
@@ -262,7 +265,7 @@ static void check_reaction(sim *s, int tgt, int j, ph15_real v, int cycles) {
          * else the nominal period), at most the cap (fuzz finding F1: held time is not
          * credited twice) */
         dt_eff = fault_rate_dt(cfg, &s->in, valid);
-        ph15_copy3(s->c.state.g_hold, g_last);
+        ph15_copy3(s->q_valid, q_held);
         st = sim_commit(s);
         assert_int_equal(st, PH15_FAULTED);
         assert_int_equal(s->out.fault, cause);
@@ -287,8 +290,14 @@ static void check_reaction(sim *s, int tgt, int j, ph15_real v, int cycles) {
                     target[i] = m.g[i] - cfg->hold_damping[i] * s->out.qd[i];
                 }
             } else {
+                /* gravity at the last valid q (plant.h sim_commit tracks it from the
+                 * samples), computed here from the model (qd = 0 without a valid
+                 * sample), not read from the runtime's g_hold */
+                const ph15_real zero[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
+                ph15_model_terms m;
+                t_model(s->c.params.pi_model, q_held, zero, &m);
                 for (i = 0; i < 3; ++i) {
-                    target[i] = g_last[i]; /* qd = 0 without a valid sample */
+                    target[i] = cfg->gravity_off ? PH15_R(0.0) : m.g[i];
                 }
             }
             for (i = 0; i < 3; ++i) {

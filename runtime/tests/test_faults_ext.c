@@ -490,9 +490,12 @@ static void check_record(const sim *s, int32_t cause) {
         assert_int_equal(rec[i].sample_id, e->sample_id);
         assert_int_equal(rec[i].status, e->status);
         assert_int_equal(rec[i].cause, e->cause);
+        assert_int_equal(rec[i].flags, e->flags);
         assert_memory_equal(&rec[i].dt, &e->dt, sizeof(e->dt));
         assert_true(t_bits_equal3(rec[i].q, e->q));
         assert_true(t_bits_equal3(rec[i].tau, e->tau));
+        /* plant.h: the cycle's estimate, or the last PH15_OK one for a rejected/faulted cycle */
+        assert_true(t_bits_equal3(rec[i].tau_ndob, e->tau_ndob));
     }
     assert_int_equal(rec[n - 1].status, PH15_FAULTED);
     assert_int_equal(rec[n - 1].cause, cause);

@@ -18,6 +18,7 @@
  *     as the hottest state the invariant allows, from which a torque always at the limit
  *     keeps the winding at or below thermal_max_c;
  *   - ph15_thermal_set seeds the model and refuses what it cannot hold;
+ *   - the foldback is linear between thermal_warn_c and thermal_max_c;
  *   - holding capacity: a held tool settles its winding at ambient + P (r_wh + r_ha) of
  *     its holding torque; 0.15 kg stays below the foldback, 0.20 kg folds back and sinks;
  *   - the configuration rules of ph15_config_validate, each naming its field.
@@ -378,6 +379,55 @@ static void test_seeding(void **unused) {
     assert_int_equal(ph15_thermal_set(&blank, w, h), PH15_ERR_STATE);
 }
 
+/* Claim (README, ph15.h thermal_warn_c/thermal_max_c): the limit folds back LINEARLY from
+ * tau_max at thermal_warn_c to tau_cont at thermal_max_c, and stays tau_cont beyond. Each
+ * winding is seeded at a temperature with its housing at the same temperature (no heat
+ * flow) and no torque acted (P = 0), so the model leaves the winding where it was; the
+ * limit after ph15_reset and in the first step's output equals tau_max - f (tau_max -
+ * tau_cont), f = clamp((T - warn) / (max - warn), 0, 1), computed here in double. */
+static void test_foldback_is_linear(void **unused) {
+    static ph15_controller c;
+    static const ph15_real q0[3] = {PH15_R(0.2), PH15_R(0.3), PH15_R(0.5)};
+    static const double temps[] = {40.0, 89.0, 90.0, 91.0, 92.5, 95.0, 97.5, 99.0, 100.0,
+                                   110.0};
+    ph15_config cfg;
+    int k, i;
+    (void)unused;
+    ph15_config_default(&cfg);
+    for (k = 0; k < (int)(sizeof temps / sizeof temps[0]); ++k) {
+        ph15_real w[3];
+        ph15_input in;
+        ph15_output out;
+        for (i = 0; i < 3; ++i) {
+            w[i] = (ph15_real)temps[k];
+        }
+        memset(&c, 0, sizeof(c));
+        assert_int_equal(ph15_init(&c, &cfg, NULL), PH15_OK);
+        assert_int_equal(ph15_thermal_set(&c, w, w), PH15_OK);
+        assert_int_equal(ph15_reset(&c, q0, 1u), PH15_OK);
+        memset(&in, 0, sizeof(in));
+        in.sample_id = 2u;
+        in.device_ok = 1;
+        in.dt = cfg.dt_nominal;
+        ph15_copy3(q0, in.q);
+        assert_int_equal(ph15_step(&c, &in, &out), PH15_OK);
+        for (i = 0; i < 3; ++i) {
+            const double warn = (double)cfg.thermal_warn_c, tmax = (double)cfg.thermal_max_c;
+            double f = (temps[k] - warn) / (tmax - warn);
+            double expect, tol;
+            f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
+            expect = (double)cfg.tau_max[i] - f * ((double)cfg.tau_max[i] - (double)cfg.tau_cont[i]);
+            tol = 8.0 * T_EPS * (double)cfg.tau_max[i];
+            assert_true(fabs((double)out.tau_limit[i] - expect) <= tol);
+            assert_true(fabs((double)out.T_winding[i] - temps[k]) <= 8.0 * T_EPS * temps[k]);
+            assert_true(((out.flags & PH15_FLAG_THERMAL) != 0u) == (temps[k] > warn));
+        }
+        print_message("winding %.1f degC: limits %.4f %.4f %.4f N m\n", temps[k],
+                      (double)out.tau_limit[0], (double)out.tau_limit[1],
+                      (double)out.tau_limit[2]);
+    }
+}
+
 static void expect_field(const ph15_config *cfg, const char *field) {
     ph15_config_error err;
     static ph15_controller c;
@@ -435,6 +485,7 @@ int main(void) {
         cmocka_unit_test(test_temperatures_survive_reset_and_init),
         cmocka_unit_test(test_holding_capacity),
         cmocka_unit_test(test_seeding),
+        cmocka_unit_test(test_foldback_is_linear),
         cmocka_unit_test(test_config_rules),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

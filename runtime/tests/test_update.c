@@ -382,10 +382,14 @@ static void test_mode_and_blend_rules(void **unused) {
 
 /* Claim: apply works in every controller state: between ph15_init and ph15_reset (the
  * reset then uses the new set), and while a fault is latched (the fault stays latched, the
- * new reaction applies, only ph15_reset leaves it). */
+ * new reaction applies, only ph15_reset leaves it). A NaN-q fault latches under RAMP (the
+ * torque starts ramping down); an update to HOLD then takes the torque, within the rate
+ * limit, to the HOLD target g(q) - hold_damping qd of each valid sample (g at the last
+ * valid q for an invalid one), computed here from the model (a device fault always ramps,
+ * so it could not show this). */
 static void test_apply_before_reset_and_during_fault(void **unused) {
     ph15_config cfg;
-    int k;
+    int k, n_valid = 0;
     (void)unused;
     assert_int_equal(ph15_update_init(&g_mb), PH15_OK);
     tagged_cfg(&cfg, 0);
@@ -397,17 +401,63 @@ static void test_apply_before_reset_and_during_fault(void **unused) {
     assert_int_equal(g_c.state.mode_active, PH15_NDOB_OFF);
 
     start_motion(0);
-    sim_prepare(&g_sim);
-    g_sim.in.device_ok = 0;
-    assert_int_equal(sim_commit(&g_sim), PH15_FAULTED);
+    for (k = 0; k < 10 && g_sim.c.state.fault == PH15_CAUSE_NONE; ++k) {
+        sim_prepare(&g_sim);
+        g_sim.in.q[1] = t_qnan();
+        (void)sim_commit(&g_sim);
+    }
+    assert_int_equal(g_sim.c.state.fault, PH15_CAUSE_Q_NONFINITE);
+    assert_int_equal(g_sim.c.params.cfg.fault_reaction, PH15_REACT_RAMP);
+    for (k = 0; k < 5; ++k) { /* RAMP: every |tau_i| shrinks */
+        int i;
+        assert_int_equal(sim_tick(&g_sim), PH15_FAULTED);
+        for (i = 0; i < 3; ++i) {
+            assert_true(t_abs(g_sim.out.tau[i]) <= t_abs(g_sim.prev.tau[i]));
+        }
+    }
     tagged_cfg(&cfg, 0);
     cfg.fault_reaction = PH15_REACT_HOLD;
     assert_int_equal(ph15_update_publish(&g_mb, &cfg, NULL, NULL), PH15_OK);
     assert_int_equal(ph15_update_apply(&g_sim.c, &g_mb, NULL), PH15_UPDATE_TAKEN);
-    for (k = 0; k < 50; ++k) {
-        assert_int_equal(sim_tick(&g_sim), PH15_FAULTED);
-        assert_int_equal(g_sim.out.fault, PH15_CAUSE_DEVICE);
-        assert_true(t_rate_ok(&g_sim.c.params.cfg, g_sim.prev.tau, g_sim.out.tau, 1e-3));
+    for (k = 0; k < 300; ++k) {
+        const ph15_config *c = &g_sim.c.params.cfg;
+        const ph15_real zero[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
+        ph15_real q_hold[3];
+        ph15_model_terms m;
+        int32_t c_in;
+        int i, valid;
+        sim_prepare(&g_sim);
+        /* the HOLD target uses this sample's state when it passes the state checks, else
+         * the last valid state (plant.h tracks its q; ph15.h PH15_REACT_HOLD) */
+        c_in = ph15_check_input(&g_sim.c.params, &g_sim.c.state, &g_sim.in);
+        valid = c_in == PH15_CAUSE_NONE || c_in == PH15_CAUSE_REF_NONFINITE ||
+                c_in == PH15_CAUSE_REF_RANGE;
+        ph15_copy3(valid ? g_sim.in.q : g_sim.q_valid, q_hold);
+        t_model(g_sim.c.params.pi_model, q_hold, zero, &m);
+        assert_int_equal(sim_commit(&g_sim), PH15_FAULTED);
+        assert_int_equal(g_sim.out.fault, PH15_CAUSE_Q_NONFINITE);
+        n_valid += valid;
+        for (i = 0; i < 3; ++i) { /* the rate-limited approach to the HOLD target */
+            const double step = (double)c->dtau_max[i] * 1e-3;
+            const double prev = (double)g_sim.prev.tau[i];
+            const double target = (double)m.g[i] - (double)c->hold_damping[i] *
+                                                       (valid ? (double)g_sim.out.qd[i] : 0.0);
+            const double expect = target < prev - step ? prev - step
+                                  : target > prev + step ? prev + step : target;
+            assert_true(fabs((double)g_sim.out.tau[i] - expect) <=
+                        8.0 * T_EPS * (fabs(expect) + step));
+        }
+    }
+    print_message("update to HOLD during a q_nonfinite fault: %d of 300 samples valid\n",
+                  n_valid);
+    assert_true(n_valid > 250); /* the arm is held: its samples stay plausible */
+    {
+        /* held, not ramped: RAMP would have taken every torque to 0 within two cycles */
+        const ph15_real zero[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
+        ph15_model_terms m;
+        t_model(g_sim.c.params.pi_model, g_sim.in.q, zero, &m);
+        assert_true(t_max3abs(m.g) > 0.01);
+        assert_true(t_max3abs(g_sim.out.tau) > 0.5 * t_max3abs(m.g));
     }
     assert_int_equal(sim_reset(&g_sim), PH15_OK);
     assert_int_equal(sim_run(&g_sim, 100), 0);

@@ -52,7 +52,7 @@ extern "C" {
 #define PH15_VERSION_MINOR 1
 #define PH15_VERSION_PATCH 0
 /** Bumped whenever a public struct's layout or an enum value changes. */
-#define PH15_ABI_VERSION 5u
+#define PH15_ABI_VERSION 6u
 
 #ifdef PH15_USE_FLOAT
 typedef float ph15_real;
@@ -347,8 +347,11 @@ typedef struct ph15_record {
     uint32_t flags;
     ph15_real dt;
     ph15_real q[3];
-    ph15_real tau[3];
-    ph15_real tau_ndob[3];
+    ph15_real tau[3];     /**< [N m] torque output in the cycle */
+    ph15_real tau_ndob[3]; /**< [N m] observer estimate: the cycle's out->tau_ndob when it was
+                                PH15_OK; for a REJECTED or FAULTED cycle (the observer does
+                                not run, out->tau_ndob is 0) the estimate of the last accepted
+                                cycle since ph15_reset() (0 if none) */
 } ph15_record;
 
 /** Model terms at one state, evaluated with the controller's estimate parameters
@@ -426,6 +429,9 @@ typedef struct ph15_state {
     ph15_real dt_cached;    /**< dt of the last observer factors; < 0 until the first update */
     ph15_real ndob_a[3];    /**< last e^{-L dt} (ZOH) or 1 - L dt (Euler) */
     ph15_real time_comp;    /**< [s] compensation of the summed time (Kahan): exact to ~1 ulp in float */
+    ph15_real tau_ndob_last[3]; /**< [N m] observer estimate of the last accepted cycle (0
+                                     from ph15_reset()): the fault record's tau_ndob of a
+                                     cycle whose observer did not run */
     /* thermal model: kept across ph15_reset() and ph15_init() (a fault and its recovery do
      * not cool the motors); a state that never held it (thermal_magic unset) starts at
      * ambient */

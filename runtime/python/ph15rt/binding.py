@@ -72,7 +72,7 @@ __all__ = [
 # --------------------------------------------------------------------------------------
 
 #: PH15_ABI_VERSION this binding was written for.
-ABI_VERSION = 5
+ABI_VERSION = 6
 #: PH15_NP, PH15_NPI (ph15_gen_params.h), PH15_RECORD_LEN (ph15.h).
 NP = 49
 NPI = 22
@@ -383,6 +383,7 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("dt_cached", R, None),
         ("ndob_a", R, "3"),
         ("time_comp", R, None),
+        ("tau_ndob_last", R, "3"),
         ("thermal_magic", U32, None),
         ("T_w", R, "3"),
         ("T_h", R, "3"),
