@@ -1856,8 +1856,8 @@ static int dither_count(void) {
 static void test_row10_blocked_arm(void **unused) {
     ph15_config cfg;
     ph15_real pi[PH15_NPI];
-    double z0[3], umax[3] = {0, 0, 0}, simple[3] = {0, 0, 0}, peak_speed = 0.0;
-    int k, i, n_dir = 0, sat_tail = 1, first_fault = -1;
+    double z0[3], umax[3] = {0, 0, 0}, simple[3] = {0, 0, 0}, peak_speed = 0.0, held = 0.0;
+    int k, i, n_dir = 0, sat_tail = 1, first_fault = -1, n_rejected = 0;
     (void)unused;
     loaded_config(&cfg, pi);
     assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
@@ -1934,10 +1934,17 @@ static void test_row10_blocked_arm(void **unused) {
     S.pl.qd[0] = S.pl.qd[1] = S.pl.qd[2] = PH15_R(0.0);
     for (k = 0; k < 500; ++k) {
         const ph15_status st = sim_tick(&S);
+        /* the rate limit's interval: the sample's dt plus the held time of the rejections
+         * before it (an accepted sample) or the sample's own dt (a faulted one: fuzz
+         * finding F1), at most dt_rate_cap; a rejection holds the torque */
+        const double interval = st == PH15_OK ? (double)T_DT + held : (double)T_DT;
         assert_true(st == PH15_OK || st == PH15_REJECTED || st == PH15_FAULTED);
         assert_true(t_output_finite(&S.out));
         assert_true(t_within_limits(&cfg, S.out.tau));
-        assert_true(t_rate_ok(&cfg, S.prev.tau, S.out.tau, 2.0 * (double)T_DT));
+        assert_true(t_rate_ok(&cfg, S.prev.tau, S.out.tau,
+                              interval < rate_cap(&cfg) ? interval : rate_cap(&cfg)));
+        held = st == PH15_REJECTED ? held + (double)T_DT : 0.0;
+        n_rejected += st == PH15_REJECTED;
         peak_speed = t_max3abs(S.pl.qd) > peak_speed ? t_max3abs(S.pl.qd) : peak_speed;
         if (st == PH15_FAULTED && first_fault < 0) {
             first_fault = k;
@@ -1950,8 +1957,8 @@ static void test_row10_blocked_arm(void **unused) {
             assert_true(S.out.tau[i] == PH15_R(0.0)); /* ramped out within 500 ms */
         }
     }
-    print_message("row 10: release: peak joint speed %.1f rad/s (v_max %.0f)\n", peak_speed,
-                  (double)cfg.v_max[0]);
+    print_message("row 10: release: peak joint speed %.1f rad/s (v_max %.0f), %d rejected "
+                  "samples\n", peak_speed, (double)cfg.v_max[0], n_rejected);
 }
 
 /* Claim (row 10, release by NDOB mode): a block (3 s, set-point 5 cm away in y,

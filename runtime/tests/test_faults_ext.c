@@ -101,11 +101,14 @@ static void plant_tip(const sim *s, ph15_real x[3]) {
 
 /* Claim (row 13): a payload step of +300 g (and -300 g back) at a fixed set-point: the
  * observer estimate converges to the new gravity mismatch with its own time constant
- * (|tau_NDOB + dg| <= 5 % of the step after 10/L = 1.04 s, measured from the step), the tip
- * sag stays below m g / (L D) (the impulse m g / L of the residual force e^{-Lt} m g through
- * the Cartesian damper D: d x_peak <= int F for m x'' + D x' + K x = F, x >= 0), and there is
- * no oscillation: after 0.3 s the error never grows again (changes below 1 um ignored), the
- * tip ends within 1 mm of the set-point and overshoots it by <= 10 % of the peak sag. */
+ * (|tau_NDOB + dg| <= 1 % of the step from 10/L = 1.04 s after the step on: the decay alone
+ * leaves e^{-10} = 4.5e-5, the rest is the (M - Mhat_obs) qdd residual of the arm's return,
+ * measured 0.32 %), the tip sag stays below m g / (L D) (the impulse m g / L of the residual
+ * force e^{-Lt} m g through the Cartesian damper D: d x_peak <= int F for m x'' + D x' + K x
+ * = F, x >= 0), and there is no oscillation: after 0.3 s the error never grows again
+ * (changes below 1 um ignored), the tip never passes the set-point (overshoot <= 1 um, the
+ * same resolution) and ends, 4 s after the step, within the sag bound decayed through the
+ * slow pole -K/D from t = 1 s on (bound e^{-3 K/D} = 0.93 mm with Table I's K, D). */
 static void test_row13_payload_step(void **unused) {
     const ph15_real base = PH15_R(0.05);
     int sign;
@@ -113,7 +116,7 @@ static void test_row13_payload_step(void **unused) {
     for (sign = 1; sign >= -1; sign -= 2) {
         const ph15_real m0 = sign > 0 ? base : base + PH15_R(0.3);
         const ph15_real m1 = sign > 0 ? base + PH15_R(0.3) : base;
-        const double L = 9.58, D = 5.477225575051661, grav = 9.81;
+        const double L = 9.58, K = 7.5, D = 5.477225575051661, grav = 9.81;
         const double bound = 0.3 * grav / (L * D);
         ph15_real x_ref[3], d1[3], x[3];
         double peak = 0.0, overshoot = 0.0, final_err, conv_err = 0.0, step_mag = 0.0;
@@ -166,10 +169,10 @@ static void test_row13_payload_step(void **unused) {
                       sign * 300.0, peak * 1e3, bound * 1e3, final_err * 1e3, overshoot * 1e3,
                       conv_err, step_mag, reversals);
         assert_true(peak <= bound);
-        assert_true(final_err <= 1e-3);
-        assert_true(overshoot <= 0.1 * peak);
+        assert_true(final_err <= bound * exp(-3.0 * K / D));
+        assert_true(overshoot <= 1e-6);
         assert_int_equal(reversals, 0); /* monotone return: the error never grows again */
-        assert_true(conv_err <= 0.05 * step_mag);
+        assert_true(conv_err <= 0.01 * step_mag);
         assert_true(t_output_finite(&S.out));
     }
 }
@@ -264,7 +267,9 @@ static void test_row14_device_error_observer_reset(void **unused) {
     }
     print_message("row 14: estimate before the fault %.4f N m, after reset %.2e N m, after "
                   "1.1 s |tau_NDOB + dg| %.2e N m\n", t_max3abs(est_before), first_est, err);
-    assert_true(err <= 0.05 * t_max3abs(d));
+    /* 1.1 s = 10.5 observer time constants: e^{-10.5} = 2.7e-5 of the mismatch from the
+     * decay; measured 8.9e-4 N m (0.2 %: the residual of the arm's motion) */
+    assert_true(err <= 0.01 * t_max3abs(d));
 }
 
 /* ---------------------------------------------------------------------------------- */

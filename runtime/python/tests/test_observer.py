@@ -157,11 +157,21 @@ def test_observer_step_with_rate_limit(plant_model, proof):
         t63 = _t63(tau[:, j], s, float(log.out["tau_ndob"][K_STEP - 1, j]), target[j])
         assert abs(t63 - 1.0 / L) <= DT
         final = abs(tau[-1, j] - target[j]) / abs(target[j])
-        assert final <= 1e-3  # e^{-L 1.5 s} = 6e-7, plus the motion's share
+        # what is left at the end: the continuous response's e^{-L s} (6e-7 after 1.5 s)
+        # plus the input deviations as the observer remembers them, each decayed by a per
+        # tick since (z+ = a z + (1 - a) u), plus |Y qd| of the last tick
+        remembered = 0.0
+        for k in range(K_STEP, len(u) - 1):
+            remembered = a * remembered + (1.0 - a) * du[k, j]
+        left = (abs(target[j]) * np.exp(-L * s[-1]) + remembered
+                + abs(Y * log.qd[-1, j]) + 1e-15)
+        assert final * abs(target[j]) <= left
+        assert left <= 1e-3 * abs(target[j])  # the bound itself is tight, not a formality
         proof.record(
             f"joint {j + 1}: t63 {t63 * 1e3:.3f} ms (1/L {1e3 / L:.3f} ms), max |τ_NDOB − "
             f"continuous| {dev.max() / abs(target[j]):.2%} of the step (bound "
-            f"{bound[:, j].max() / abs(target[j]):.2%}), final error {final:.1e}"
+            f"{bound[:, j].max() / abs(target[j]):.2%}), final error {final:.1e} (bound "
+            f"{left / abs(target[j]):.1e})"
         )
     proof.record(f"robot motion max |q − Q0| = {motion:.2e} rad")
 

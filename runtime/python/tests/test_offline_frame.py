@@ -1,5 +1,5 @@
 """PH15_NDOB_OFFLINE's two frames (ph15_config.offline_frame): the paper's constant joint torque
-(JOINT, default) and a constant tip force through this pose's J^T (CARTESIAN).
+(JOINT) and a constant tip force through this pose's J^T (CARTESIAN, the default).
 
 Setting (the pHRI application, Table I pHRI column: K = 0, D = 7.5 I; the hands-on detector
 chooses the mode): a 0.2 kg tool at the tip that the model does not know, carried by the
@@ -89,7 +89,9 @@ def test_cartesian_offline_carries_the_tool_across_poses(plant_model, runs, proo
     at most handson_on_N (1 - e^(-t_cross / handson_baseline_tau)), t_cross = the switch
     time minus the lift onset minus handson_dwell_on. JOINT keeps the torque captured at the
     grasp: after the lift it misses part of the tool's weight, and the released scope drifts
-    further (both measured and compared)."""
+    further (both measured and compared). Both misses at the release are explained from the
+    model: CARTESIAN's is J^T (f_c - f_w), JOINT's the change of J^T f_w between the grasp
+    and the release, within the baseline's error J^T (f_c - f_w)."""
     log, cfg, _, cap = runs[binding.OfflineFrame.CARTESIAN]
     modes = log.out["ndob_mode"]
     sw = np.nonzero(np.diff(modes))[0] + 1
@@ -124,10 +126,31 @@ def test_cartesian_offline_carries_the_tool_across_poses(plant_model, runs, proo
         binding.OfflineFrame.JOINT)
     d_cart, d_joint = drift(binding.OfflineFrame.CARTESIAN), drift(binding.OfflineFrame.JOINT)
     assert e_cart < e_joint and d_cart < d_joint
+    # the two misses explained: CARTESIAN misses J^T (f_c - f_w), JOINT the change of the
+    # tool's joint torque J^T f_w between the grasp (the baseline before the hand: q at
+    # T_ON) and the release, both up to the baseline's own error J^T (f_c - f_w)
+    lg_j = runs[binding.OfflineFrame.JOINT][0]
+    s_j = np.nonzero(np.diff(lg_j.out["ndob_mode"]))[0] + 1
+    q_rel, q_grasp = lg_j.q[s_j[1] - 1], lg_j.q[round(T_ON / DT)]
+    m_rel = plant_model.missing_gravity(TOOL_KG, q_rel)
+    J_gr = plant_model.plant(support.pvec("cavusoglu2002"), q_grasp).terms(q_grasp,
+                                                                           np.zeros(3))[1]
+    base_err = float(np.abs(J_gr.T).sum(axis=1).max()) * bound  # |J^T e|_inf, |e| <= bound
+    pred_joint = float(np.abs(J_gr.T @ f_w - m_rel).max() / np.abs(m_rel).max())
+    assert abs(e_joint - pred_joint) <= base_err / float(np.abs(m_rel).max())
+    lg_c = runs[binding.OfflineFrame.CARTESIAN][0]
+    s_c = np.nonzero(np.diff(lg_c.out["ndob_mode"]))[0] + 1
+    q_rc = lg_c.q[s_c[1] - 1]
+    J_rc = plant_model.plant(support.pvec("cavusoglu2002"), q_rc).terms(q_rc, np.zeros(3))[1]
+    m_rc = plant_model.missing_gravity(TOOL_KG, q_rc)
+    pred_cart = float(np.abs(J_rc.T @ (f_c - f_w)).max() / np.abs(m_rc).max())
+    assert abs(e_cart - pred_cart) <= 1e-9
     proof.record(
         f"lift {lifted * 1e3:.0f} mm: CARTESIAN compensation = J^T f_c to {ident:.1e}; |f_c - "
         f"f_w| = {f_err:.3f} N <= {bound:.3f} N (baseline bound); missed tool torque at the "
-        f"release CARTESIAN {e_cart:.1%}, JOINT {e_joint:.1%}; drift of the released scope "
+        f"release CARTESIAN {e_cart:.1%} (J^T (f_c - f_w): {pred_cart:.1%}), JOINT "
+        f"{e_joint:.1%} (the pose change of J^T f_w: {pred_joint:.1%} +- "
+        f"{base_err / float(np.abs(m_rel).max()):.1%}); drift of the released scope "
         f"CARTESIAN {d_cart * 1e3:.1f} mm, JOINT {d_joint * 1e3:.1f} mm"
     )
 

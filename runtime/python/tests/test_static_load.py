@@ -111,7 +111,10 @@ def test_start_in_auto_with_unknown_tool_stays_online(payload, plant_model, proo
     q_end, qd_end = log.q[-1], log.qd[-1]
     missing = plant_model.missing_gravity(payload, q_end)
     err = float(np.abs(log.out["tau_ndob"][-1] - missing).max())
-    assert err <= 1e-3 * float(np.abs(missing).max())
+    # a first-order observer leaves e^{-L t} of the step after t (e^{-29} = 2.5e-13 here);
+    # the rest is roundoff of the z recursion (measured <= 1.0e-14 relative; README)
+    decay = float(np.exp(-float(np.min(np.asarray(c.params.ndob_L))) * log.t[-1]))
+    assert err <= (decay + 1e-13) * float(np.abs(missing).max())
     assert float(np.abs(qd_end).max()) < 1e-3
     proof.record(f"{payload} kg tool unknown to the model, AUTO from reset: |f_hat| = "
                  f"{fhat:.2f} N > handson_on_N {float(cfg.handson_on_N)} N; ONLINE and no "
