@@ -4,9 +4,10 @@ In the normal form of ``model_sympy`` every entry of M and g is a sum of trigono
 monomials in (s2, c2, s3, c3) whose coefficients are polynomials in p. Those coefficient
 polynomials are the model's lumped (base) parameters ``pi``: the generated hot path
 evaluates them once (``ph15_gen_lump``) and then needs only a few multiply-adds per entry,
-where the energy form re-derives every body's contribution at each call (about 5x the
-operations). Nothing here is typed in: the coefficients are read off the derivation, and
-``verify`` proves that the code graph built from them equals both energy derivations.
+where the energy form re-derives every body's contribution at each call (3.5x the
+operations: 824 against 237, both with CSE; README, verify/test_readme.py). Nothing here
+is typed in: the coefficients are read off the derivation, and ``verify`` proves that the
+code graph built from them equals both energy derivations.
 
 Coefficients equal up to sign share one pi entry (e.g. M23's c2c3 and s2s3 terms).
 """

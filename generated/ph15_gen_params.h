@@ -6,7 +6,7 @@
  * Inputs (sha256):
  *   derive/codegen.py  4f8f3d70735969da
  *   derive/layout.py  8a5bc1ab0a95e2ea
- *   derive/lumped.py  b4da2d7173ed226b
+ *   derive/lumped.py  ed5180ebc6f725bc
  *   derive/mechanism.py  8b98058697ec7828
  *   derive/model_code.py  7294158537e2b390
  *   derive/model_sympy.py  1cccec171d6fa845

@@ -377,7 +377,8 @@ def _solve_increasing(fun: Callable[[float], float], target: float, lo: float,
 def circle_prediction(sc: Scenario, n_poses: int = 36) -> dict[str, float]:
     """Residual tracking errors on the circle of eq. 12, frozen-pose phasors (see module doc).
 
-    Returns amplitudes [m]: ``e01`` (NDOB on, no payload: the inertia-mismatch residual),
+    Returns amplitudes [m]: ``e01`` (NDOB on, no payload: the inertia-mismatch residual;
+    its largest frozen-pose value, ``e01_min`` the smallest),
     ``e11_inertia`` (NDOB on with the payload), ``e11_weight`` (bound of the weight's
     geometric residual), ``e_filter`` (velocity filter), ``offset10`` (NDOB off, payload:
     m g / K), plus the largest |J^-T Jdot^T W| [N/s] and ||1/Dn||_1.
@@ -391,6 +392,7 @@ def circle_prediction(sc: Scenario, n_poses: int = 36) -> dict[str, float]:
     p = _pvec(g.parameter_set)
     ts = np.linspace(0.0, 2 * np.pi, 181)
     e01 = e11 = fdot = ef = 0.0
+    e01_min = math.inf
     l1 = 0.0
     q = np.zeros(3)
     for th in np.linspace(0.0, 2 * np.pi, n_poses, endpoint=False):
@@ -413,6 +415,7 @@ def circle_prediction(sc: Scenario, n_poses: int = 36) -> dict[str, float]:
             return max(float(np.linalg.norm((E * np.exp(1j * tt)).real)) for tt in ts)
 
         e01, e11, ef = max(e01, amp(E01)), max(e11, amp(E11)), max(ef, amp(Ef))
+        e01_min = min(e01_min, amp(E01))
         J = _jac(q, p)
         qd = np.linalg.solve(J, R * w * np.array([math.cos(th), -math.sin(th), 0.0]))
         Jd = _jacdot(q, qd, p)
@@ -423,7 +426,7 @@ def circle_prediction(sc: Scenario, n_poses: int = 36) -> dict[str, float]:
             for mo in (lam_o[0], lam_o[-1]):
                 l1 = max(l1, inv_dn_l1(mm, mo, g.K, g.D, g.L))
     return {
-        "e01": e01, "e11_inertia": e11, "e11_weight": fdot * l1, "e_filter": ef,
+        "e01": e01, "e01_min": e01_min, "e11_inertia": e11, "e11_weight": fdot * l1, "e_filter": ef,
         "offset10": m_p * g.gravity / g.K if g.K > 0 else float("inf"),
         "weight_rate_max": fdot, "inv_dn_l1": l1, "KL_inverse": 1.0 / (g.K * g.L),
         "omega": w, "L": g.L, "tau_filter": g.tau_filter,

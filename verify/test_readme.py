@@ -88,3 +88,24 @@ def test_readme_carries_the_fault_table(proof) -> None:
     missing = sorted(n for n in names if not re.search(rf"\b{n}\b", sources))
     assert not missing, missing
     proof.record(f"25 rows identical to docs/fault_table.md; {len(names)} test names found")
+
+
+def test_readme_operation_counts(proof) -> None:
+    """The model section's figures: the fused hot path's SX operation count, the energy
+    form's (the Lagrangian graph with the same CSE) and their ratio, and the number of
+    lumped parameters (20 coefficients plus l1, l2), recomputed from derive/."""
+    import casadi as ca
+
+    from derive import codegen, model_casadi
+
+    fused = codegen.casadi_functions()["dynamics"].n_instructions()
+    m = model_casadi.derive_model()
+    energy = ca.Function("energy", [m.q, m.qd, m.p], [m.x, m.J, m.Jdot, m.M, m.S, m.g],
+                         {"cse": True}).n_instructions()
+    n_pi = int(codegen.code_graphs().pi.numel())
+    text = " ".join(README.split())
+    assert f"needs {fused} SX operations for x, J, J̇, M, S and g together" in text
+    assert f"needs {energy}, {energy / fused:.1f}× as many" in text
+    assert n_pi == 22 and "Those 20 coefficients (plus l1, l2)" in text
+    proof.record(f"fused {fused} SX operations, energy form {energy} ({energy / fused:.2f}x), "
+                 f"{n_pi} lumped parameters")

@@ -200,13 +200,17 @@ def test_accuracy_holds_with_contraction_and_clang(tmp_path, proof) -> None:
     [2^-12, 32), every 997th beyond, 10^6 random) stay within ULP_BOUND when built with
     FMA contraction (gcc -ffp-contract=fast -mfma, as a Cortex-M4F build without -std=c99
     would contract) and with clang."""
+    # every variant the docstring names must run: a missing tool is a skip (a failure
+    # under CI's PH15_STRICT_SKIPS), never a silently shorter test
     if tt.cc() is None:
         pytest.skip("no C compiler")
-    variants: list[tuple[str, ...]] = []
-    if _fma_available():
-        variants.append(("-ffp-contract=fast", "-mfma"))
+    if not _fma_available():
+        pytest.skip("this CPU has no FMA: the contraction variant cannot run")
+    clang = shutil.which("clang")
+    if clang is None:
+        pytest.skip("clang not installed")
     rows = []
-    for flags in variants:
+    for flags in (("-ffp-contract=fast", "-mfma"),):
         exe = tt.build_sweep(tmp_path, flags)
         for args in (
             ("range", "0x39800000", "0x42000000", "7"),
@@ -216,20 +220,16 @@ def test_accuracy_holds_with_contraction_and_clang(tmp_path, proof) -> None:
             r = tt.run_sweep(exe, *args)
             _check(r)
             rows.append(f"{' '.join(flags)} {' '.join(args)}: {max(r.ulp.values()):.4f} ulp")
-    clang = shutil.which("clang")
-    if clang:
-        exe = tmp_path / "trigf_sweep_clang"
-        subprocess.run(
-            [clang, "-std=c99", "-O2", "-D_POSIX_C_SOURCE=200809L", f"-I{GENERATED}", "-o",
-             str(exe), str(tt.SWEEP_SRC), "-lm", "-lpthread"],
-            check=True, capture_output=True, text=True, timeout=120,
-        )  # fmt: skip
-        for args in (("range", "0x39800000", "0x42000000", "7"), ("random", "1000000", "7")):
-            r = tt.run_sweep(exe, *args)
-            _check(r)
-            rows.append(f"clang {' '.join(args)}: {max(r.ulp.values()):.4f} ulp")
-    if not rows:
-        pytest.skip("neither FMA nor clang available")
+    exe = tmp_path / "trigf_sweep_clang"
+    subprocess.run(
+        [clang, "-std=c99", "-O2", "-D_POSIX_C_SOURCE=200809L", f"-I{GENERATED}", "-o",
+         str(exe), str(tt.SWEEP_SRC), "-lm", "-lpthread"],
+        check=True, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    for args in (("range", "0x39800000", "0x42000000", "7"), ("random", "1000000", "7")):
+        r = tt.run_sweep(exe, *args)
+        _check(r)
+        rows.append(f"clang {' '.join(args)}: {max(r.ulp.values()):.4f} ulp")
     proof.record("; ".join(rows))
 
 
@@ -247,16 +247,15 @@ def test_float_model_builds_clean_without_libm_on_every_compiler(tmp_path, proof
     (no libm, no soft-float helper, no double: __aeabi_d*), and on the M4F the frame of
     ph15_genf_sincos (with its inlined reduction and kernels) is at most 64 B."""
     compilers = [
-        (name, path, extra)
-        for name, path, extra in (
-            ("gcc", shutil.which("gcc"), ()),
-            ("clang", shutil.which("clang"), ()),
-            ("arm-none-eabi-gcc", shutil.which("arm-none-eabi-gcc"), M4F),
-        )
-        if path
+        (name, shutil.which(name), extra)
+        for name, extra in (("gcc", ()), ("clang", ()), ("arm-none-eabi-gcc", M4F))
     ]
-    if not compilers:
-        pytest.skip("no C compiler")
+    # each compiler and tool the docstring names must run: a missing one is a skip (a
+    # failure under CI's PH15_STRICT_SKIPS), never a silently shorter test
+    for name in [n for n, path, _ in compilers if path is None] + [
+        n for n in ("nm", "arm-none-eabi-nm") if shutil.which(n) is None
+    ]:
+        pytest.skip(f"{name} not installed")
     rows = []
     for name, path, extra in compilers:
         for opt in ("-O2", "-Os"):
@@ -266,20 +265,18 @@ def test_float_model_builds_clean_without_libm_on_every_compiler(tmp_path, proof
             res = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
             assert res.returncode == 0 and res.stderr == "", f"{name} {opt}: {res.stderr}"
             nm = "arm-none-eabi-nm" if name.startswith("arm") else "nm"
-            if shutil.which(nm):
-                syms = subprocess.run([nm, str(obj)], capture_output=True, text=True).stdout
-                undefined = [ln.split()[-1] for ln in syms.splitlines() if " U " in ln]
-                assert undefined == [], f"{name} {opt} links {undefined}"
-            frame = ""
+            syms = subprocess.run([nm, str(obj)], capture_output=True, text=True).stdout
+            undefined = [ln.split()[-1] for ln in syms.splitlines() if " U " in ln]
+            assert undefined == [], f"{name} {opt} links {undefined}"
             su = obj.with_suffix(".su")
-            if su.exists():
-                frames = {
-                    m.group(1): int(m.group(2))
-                    for m in re.finditer(r":(\w+)\s+(\d+)\s+\w+", su.read_text())
-                }
-                sc = {k: v for k, v in frames.items() if k.startswith("ph15_genf_sincos")}
-                if name.startswith("arm") and sc:
-                    assert max(sc.values()) <= 64, sc
-                frame = f", sincos frame {max(sc.values())} B" if sc else ", sincos inlined"
+            assert su.exists(), f"{name} {opt}: -fstack-usage wrote no {su.name}"
+            frames = {
+                m.group(1): int(m.group(2))
+                for m in re.finditer(r":(\w+)\s+(\d+)\s+\w+", su.read_text())
+            }
+            sc = {k: v for k, v in frames.items() if k.startswith("ph15_genf_sincos")}
+            if name.startswith("arm") and sc:
+                assert max(sc.values()) <= 64, sc
+            frame = f", sincos frame {max(sc.values())} B" if sc else ", sincos inlined"
             rows.append(f"{name} {opt}: 0 diagnostics, no external symbols{frame}")
     proof.record("; ".join(rows))

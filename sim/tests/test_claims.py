@@ -220,3 +220,23 @@ def test_figures_are_byte_stable(tmp_path, proof):
     assert b"Software" not in b1 and b"matplotlib" not in b1.lower()
     assert figures.make_all(tmp_path, names=["fig2_condition1.png"]) == []  # no logs: skipped
     proof.record(f"{p1.name}: {len(b1)} bytes, identical twice")
+
+
+def test_runtime_defaults_the_predictions_assume(proof):
+    """sim.claims and sim.metrics fill in the runtime's defaults where a scenario does not
+    override them (observer Mhat and Y, velocity-filter cutoff, circle of eq. 12, torque-rate
+    limit); they are copies of ph15_config_default, so they must equal what the runtime's
+    own ph15_config_default returns (through the binding), or the predictions go stale."""
+    from ph15rt import binding
+    from sim import metrics
+
+    cfg = binding.Controller.config_default()
+    assert tuple(float(v) for v in cfg.ndob_Mhat) == claims._DEFAULT_MHAT
+    assert tuple(float(v) for v in cfg.ndob_Y) == claims._DEFAULT_Y
+    assert float(cfg.qd_filter_cutoff_hz) == claims._DEFAULT_QD_CUTOFF
+    assert (float(cfg.circle_radius), float(cfg.circle_period)) == claims._DEFAULT_CIRCLE
+    no_override = Scenario(name="defaults", duration=1.0)
+    assert np.array_equal(metrics.dtau_limits(no_override), np.array(cfg.dtau_max, dtype=float))
+    proof.record(f"Mhat {claims._DEFAULT_MHAT}, Y {claims._DEFAULT_Y}, cutoff "
+                 f"{claims._DEFAULT_QD_CUTOFF} Hz, circle {claims._DEFAULT_CIRCLE}, dtau_max "
+                 f"{metrics.dtau_limits(no_override)} N m/s = ph15_config_default")

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from derive.layout import INDEX
-from sim import engine
+from sim import claims, config, engine
 from sim.log import Log
 from sim.scenario import ControllerSpec, Force, ForceKind, PlantSpec, Scenario
 from verify.support import numeric_model
@@ -303,6 +303,47 @@ def test_condition3_at_rest_error_is_exact(proof):
                  f"(relative {abs(e[1] / e_ss - 1):.1e}, bound {bound:.1e} m)")
     assert abs(e[1] - e_ss) <= bound
     assert abs(e[0]) < 1e-9 and abs(e[2]) < 1e-9
+
+
+def test_reference_is_eq12_and_the_ramp(proof):
+    """The desired motion the metrics measure against (log.x_d, the runtime's reference
+    output) is the paper's: the circle of eq. 12, x_d = (R sin wt, R cos wt + R, 0) with
+    w = 2 pi / t1 (Condition 1), and Condition 3's set-point ramp from the tip at reset,
+    x_d = x0 + min(t / T, 1) (x_set - x0), both written out here from the scenario."""
+    files = {f.condition: f for f in config.load_all()}
+    sc1 = config.quick(files["condition1"].run("00"), 1.0).scenario
+    log1 = engine.run(sc1)
+    g1 = claims.gains(sc1)
+    w = 2.0 * math.pi / g1.circle_period
+    t = log1.t
+    eq12 = np.stack([g1.circle_radius * np.sin(w * t),
+                     g1.circle_radius * np.cos(w * t) + g1.circle_radius, 0.0 * t], axis=1)
+    err1 = float(np.abs(log1.x_d - eq12).max())
+    sc3 = config.quick(files["condition3"].run("10"), 3.0).scenario
+    log3 = engine.run(sc3)
+    x0 = claims._fk(np.array(sc3.plant.q0, dtype=float),
+                    claims._pvec(claims.gains(sc3).parameter_set))
+    T = sc3.controller.setpoint_ramp_time
+    ramp = x0 + np.minimum(log3.t / T, 1.0)[:, None] * (np.array(sc3.controller.setpoint) - x0)
+    err3 = float(np.abs(log3.x_d - ramp).max())
+    proof.record(f"eq. 12 (R = {g1.circle_radius} m, t1 = {g1.circle_period} s): max "
+                 f"|x_d - eq12| = {err1:.1e} m over {len(t)} ticks; ramp (T = {T} s): "
+                 f"{err3:.1e} m")
+    assert err1 <= 1e-15 and err3 <= 1e-15
+
+
+def test_condition3_case11_at_rest_error_vanishes(proof):
+    """Without the push, 30 s of Condition 3 case 11 (NDOB online) come to rest with e = 0:
+    eq. 11 makes the combined law the ideal V3 at rest, so no m g / K offset is left, only
+    the residual motion (|e| <= 2 (D/K) |v| + 1e-12 m per axis). Distinguishes "the error
+    vanishes" from a small constant offset, which the 5-6 s window of test_paper_claims.py
+    (ramp transient still present) cannot."""
+    log = engine.run(condition3(1, duration=30.0, push=False))
+    e, v = log.error[-1], log.xd_true[-1]
+    bound = 2.0 * (D / K) * np.abs(v) + 1e-12
+    proof.record(f"at 30 s: |e| = {np.abs(e).max():.1e} m, |v| = {np.abs(v).max():.1e} m/s "
+                 f"(case 10 settles at m g / K = {PAYLOAD * GRAVITY / K * 1e3:.2f} mm)")
+    assert np.all(np.abs(e) <= bound)
 
 
 # --------------------------------------------------------------------------------------

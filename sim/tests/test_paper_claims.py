@@ -120,20 +120,23 @@ def test_condition1_cases_00_and_01_differ_by_the_inertia_mismatch(proof):
     """Condition 1 without payload: Case-00 and Case-01 coincide only approximately. With
     Table I's Mhat_obs = 1e-3 I != M(q) the observer estimates (Mhat_obs - M) qdd and the
     loop error becomes e = L (mo - m) / Dn(s) xdd_d, |xdd_d| = R (2 pi/5)^2; the measured
-    path difference over the last period matches that frozen-pose phasor prediction within
-    25 % (M(q) varies along the circle; the velocity filter adds a small term), and is far
-    below the radius."""
+    path difference over the last period lies within the range of that frozen-pose phasor's
+    amplitude over the poses of the circle (M(q) varies along it: 0.168-0.172 mm), up to 1 %
+    for the quasi-static reading (the pose moves at 1.26 rad/s, 7.6 times slower than the
+    observer's L = 9.58 1/s), and is far below the radius. (The velocity filter's
+    damping-force error acts on both cases alike.)"""
     sc = _files()["condition1"].run("01").scenario
     a, b = _run("condition1", "00"), _run("condition1", "01")
     m = _window(a, 10.0, 15.0)  # start transient (4 cm, e^{-(K/D) t}) < 1e-7 m by 10 s
     d = float(np.max(np.linalg.norm(a.x_true[m] - b.x_true[m], axis=1)))
     pred = claims.circle_prediction(sc)
     g = claims.gains(sc)
-    assert 0.75 * pred["e01"] <= d <= 1.25 * pred["e01"]
+    assert 0.99 * pred["e01_min"] <= d <= 1.01 * pred["e01"]
     R = g.circle_radius
-    proof.record(f"max |x_01 - x_00| = {d * 1e3:.4f} mm, predicted {pred['e01'] * 1e3:.4f} "
-                 f"mm from |xdd_d| = {R * (2 * math.pi / g.circle_period) ** 2:.4f} m/s^2; "
-                 f"{d / R * 100:.2f} % of R: 'coincide' holds approximately")
+    a_d = R * (2 * math.pi / g.circle_period) ** 2
+    proof.record(f"max |x_01 - x_00| = {d * 1e3:.4f} mm, predicted "
+                 f"{pred['e01_min'] * 1e3:.4f}-{pred['e01'] * 1e3:.4f} mm from |xdd_d| = "
+                 f"{a_d:.4f} m/s^2; {d / R * 100:.2f} % of R: 'coincide' holds approximately")
 
 
 def test_condition1_case11_tracks_within_the_observer_bound(proof):
