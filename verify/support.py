@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 import sympy as sp
@@ -108,3 +109,20 @@ def numeric_model() -> NumericModel:
         kinetic=lambda q, qd, p: float(kinetic(q, qd, p).ravel()[0]),
         potential=lambda q, qd, p: float(potential(q, qd, p).ravel()[0]),
     )
+
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def sci(value: float, digits: int = 2) -> str:
+    """value in the README's scientific notation: digits significant digits, the exponent
+    without sign padding or leading zeros (8.04e-4 -> "8.0e-4" for digits = 2)."""
+    mant, exp = f"{value:.{digits - 1}e}".split("e")
+    return f"{mant}e{int(exp)}"
+
+
+def assert_readme_states(phrase: str) -> None:
+    """The README (whitespace-normalised) contains phrase: a figure the README prints is the
+    one the calling test just computed."""
+    text = " ".join((REPO / "README.md").read_text().split())
+    assert phrase in text, f"README does not state {phrase!r}"

@@ -618,3 +618,19 @@ def test_parameter_set_initialisers_match_loader(proof) -> None:
             want = support.pvec(set_name).astype(dtype)
             assert vals.shape == (layout.NP,) and np.array_equal(vals, want), (set_name, suffix)
     proof.record(f"{len(support.SET_NAMES)} sets x (double, float) initialisers = loader p")
+
+
+def test_readme_figures_are_the_measured_ones(proof) -> None:
+    """The README's generated-C figures are this suite's measurements: the largest relative
+    error of the double build over both parameter sets (README: "max relative error ...
+    (double)") and the largest measured float error ("float error measured (<= ...)"),
+    from the same states as the two tests above (cached)."""
+    dbl = flt = 0.0
+    for set_name in support.SET_NAMES:
+        for err, norm in _errors(set_name, "double").values():
+            dbl = max(dbl, float(np.max(np.max(err, axis=1) / norm)))
+        for err, norm in _errors(set_name, "float").values():
+            flt = max(flt, float(np.max(np.max(err, axis=1) / norm)))
+    support.assert_readme_states(f"max relative error {support.sci(dbl)} (double)")
+    support.assert_readme_states(f"float error measured (≤ {support.sci(flt)})")
+    proof.record(f"double {dbl:.3e}, float {flt:.3e} over {', '.join(support.SET_NAMES)}")

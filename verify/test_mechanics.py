@@ -170,6 +170,10 @@ def test_mass_positive_definite_on_joint_box(cfg: tuple[str, float, bool], proof
     assert dq1 <= 1e-15 * float(np.abs(M0).max())
     assert lam_c > 0
 
+    if cfg == ("cavusoglu2002", 0.0, False):  # the figure the README prints
+        support.assert_readme_states(
+            f"smallest eigenvalue {support.sci(float(lam_min[k_min]))} kg·m² for "
+            "`cavusoglu2002`")
     proof.record(
         f"{_cid(cfg)}: lambda_min(M) on 200x200 box grid = {lam_min[k_min]:.6e} kg m^2 at "
         f"(q2, q3) = ({qgrid[1, k_min]:+.3f}, {qgrid[2, k_min]:+.3f}); within the coupling "
