@@ -167,21 +167,38 @@ HDCallbackCode HDCALLBACK ph15_oh_reset_cb(void *user) {
     h = device_of(oh);
     hdBeginFrame(h);
     hdGetDoublev(HD_CURRENT_JOINT_ANGLES, oh->raw_q);
-    if (drain_errors(oh) != 0) {
-        oh->status = PH15_ERR_ARG; /* no reset on a device reporting errors */
+    bits = drain_errors(oh);
+    if (bits != 0 || oh->error_pending) {
+        /* no reset on a device reporting errors (now, or after the last servo frame): the
+         * error stays pending, so the next servo tick still reports device_ok = 0 and the
+         * runtime latches (or keeps) its device fault, whose reaction ramps the torque */
+        oh->status = PH15_ERR_ARG;
+        oh->error_pending = 1;
     } else {
         ph15_oh_angles_to_paper(&oh->cfg.convention, oh->raw_q, q);
         oh->status = ph15_reset(&oh->ctl, q, oh->counter);
     }
-    command_zero(oh); /* the runtime restarts from zero torque */
+    if (oh->status == PH15_OK || (bits & DRAIN_SCHEDULER) != 0 || !oh->running) {
+        command_zero(oh); /* reset: the runtime restarts from zero; broken loop; never run */
+    } else {
+        /* refused on a running controller: the torque it commanded stays (no step); the
+         * next servo tick's fault reaction takes it from there at the rate limit */
+        hdSetDoublev(HD_CURRENT_JOINT_TORQUE, oh->tau_mNm);
+    }
     hdEndFrame(h);
-    bits = drain_errors(oh);
-    if (oh->status == PH15_OK) {
+    bits |= drain_errors(oh);
+    if ((bits & DRAIN_SCHEDULER) != 0) {
+        oh->done = 1; /* the servo loop itself is broken (as in ph15_oh_servo) */
+        oh->running = 0;
+    } else if (oh->status == PH15_OK) {
         oh->done = 0;
+        oh->running = 1;
         oh->error_pending = bits != 0; /* reported by the end of this frame: next tick faults */
         if (oh->cfg.dt_source == PH15_OH_DT_CLOCK) {
             oh->t_prev = oh->cfg.clock(oh->cfg.clock_user);
         }
+    } else {
+        oh->error_pending = oh->error_pending || bits != 0;
     }
     return HD_CALLBACK_DONE;
 }
@@ -203,6 +220,7 @@ HDCallbackCode HDCALLBACK ph15_oh_servo(void *user) {
         command_zero(oh);
         hdEndFrame(h);
         oh->done = 1;
+        oh->running = 0;
         return HD_CALLBACK_DONE;
     }
     oh->counter++;
@@ -217,6 +235,7 @@ HDCallbackCode HDCALLBACK ph15_oh_servo(void *user) {
         command_zero(oh);
         hdEndFrame(h);
         oh->done = 1;
+        oh->running = 0;
         return HD_CALLBACK_DONE;
     }
     ph15_oh_torque_to_device(&oh->cfg.convention, oh->out.tau, oh->tau_mNm);
@@ -225,6 +244,7 @@ HDCallbackCode HDCALLBACK ph15_oh_servo(void *user) {
     bits = drain_errors(oh);
     if (bits & DRAIN_SCHEDULER) {
         oh->done = 1;
+        oh->running = 0;
         return HD_CALLBACK_DONE;
     }
     if (bits != 0) {

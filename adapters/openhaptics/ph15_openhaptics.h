@@ -107,6 +107,8 @@ typedef struct ph15_oh {
     int32_t status;         /**< last ph15_status of ph15_oh_reset_cb / ph15_oh_servo */
     int32_t done;           /**< 1 once ph15_oh_servo returned HD_CALLBACK_DONE */
     int32_t error_pending;  /**< an HD error after the last frame: device_ok = 0 next tick */
+    int32_t running;        /**< 1 from a successful reset until DONE: the device holds the
+                                 torque this adapter commanded (tau_mNm) */
     uint32_t counter;       /**< sample id of the last tick */
     uint32_t device_errors; /**< HD errors seen since ph15_oh_init */
     HDErrorInfo last_error; /**< most recent HD error */
@@ -127,8 +129,13 @@ ph15_status ph15_oh_init(ph15_oh *oh, const ph15_oh_config *ocfg, const ph15_con
                          ph15_config_error *err);
 
 /** hdScheduleSynchronous callback: read the angles, ph15_reset at them (clears a fault),
- *  command zero torque; result in oh->status (PH15_ERR_ARG if the device reported an
- *  error or the angles are implausible). Always returns HD_CALLBACK_DONE. */
+ *  command zero torque; result in oh->status. Refused (PH15_ERR_ARG) when the device
+ *  reports an error, now or after the last servo frame: the error stays pending, so the
+ *  next servo tick reports device_ok = 0 and the runtime latches (or keeps) its device
+ *  fault; or when the runtime refuses the angles. A refused reset changes neither the
+ *  controller nor the torque a running adapter commands (no step: the fault reaction
+ *  ramps it); zero is commanded only on a reset, a scheduler error, or before the first
+ *  successful reset. Always returns HD_CALLBACK_DONE. */
 HDCallbackCode HDCALLBACK ph15_oh_reset_cb(void *user);
 
 /** hdScheduleAsynchronous servo callback (see the file comment). */

@@ -466,6 +466,63 @@ static void test_reset_refused(void **unused) {
     assert_int_equal(hd_fake_state.violations, 0);
 }
 
+/* A reset requested while the device reports an error (on the stack now, or raised at the
+ * end of the last servo frame) is refused, and the error is not lost: the torque the
+ * device holds does not change in the refused reset's frame, the next servo tick reports
+ * device_ok = 0, so the runtime latches PH15_CAUSE_DEVICE and its RAMP reaction takes the
+ * torque down at the rate limit (dtau_max dt per tick, in mN m) instead of a step. Once
+ * the device is quiet, a reset succeeds and restarts from zero torque. */
+static void test_reset_refused_while_running_keeps_the_fault(void **unused) {
+    const double raw0[3] = {-0.3, 0.4, 0.5};
+    ph15_oh_config o;
+    ph15_config cfg;
+    int way, k, i;
+    (void)unused;
+    ph15_oh_config_default(&o);
+    ph15_config_default(&cfg);
+    for (way = 0; way < 2; ++way) {
+        double held[3], prev[3];
+        start(&o, &cfg, raw0);
+        for (k = 1; k <= 200; ++k) {
+            device_pose(raw0, k);
+            assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+        }
+        if (way == 0) {
+            hd_fake_push_error(HD_DEVICE_FAULT); /* on the stack at the reset */
+        } else {
+            hd_fake_state.error_at_end = HD_DEVICE_FAULT; /* raised by this tick's end */
+            device_pose(raw0, ++k);
+            assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+        }
+        memcpy(held, hd_fake_state.torque, sizeof held);
+        assert_true(fabs(held[0]) + fabs(held[1]) + fabs(held[2]) > 100.0); /* gravity */
+        assert_int_equal(ph15_oh_reset_cb(&oh), HD_CALLBACK_DONE);
+        assert_int_equal(oh.status, PH15_ERR_ARG);
+        assert_memory_equal(held, hd_fake_state.torque, sizeof held); /* no step */
+        memcpy(prev, held, sizeof prev);
+        for (i = 0; i < 100; ++i) {
+            int j;
+            device_pose(raw0, ++k);
+            assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+            assert_int_equal(oh.status, PH15_FAULTED);
+            assert_int_equal(oh.out.fault, PH15_CAUSE_DEVICE);
+            for (j = 0; j < 3; ++j) {
+                const double step = 1000.0 * (double)cfg.dtau_max[j] * (double)cfg.dt_nominal;
+                assert_true(fabs(hd_fake_state.torque[j] - prev[j]) <= step * (1.0 + 1e-6));
+                assert_true(fabs(hd_fake_state.torque[j]) <= fabs(prev[j]));
+            }
+            memcpy(prev, hd_fake_state.torque, sizeof prev);
+        }
+        assert_true(prev[0] == 0.0 && prev[1] == 0.0 && prev[2] == 0.0); /* ramped out */
+        assert_int_equal(ph15_oh_reset_cb(&oh), HD_CALLBACK_DONE); /* quiet device */
+        assert_int_equal(oh.status, PH15_OK);
+        device_pose(raw0, ++k);
+        assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+        assert_int_equal(oh.status, PH15_OK);
+        assert_int_equal(hd_fake_state.violations, 0);
+    }
+}
+
 /* NaN angles from the device are the runtime's business: rejected (torque held), and a
  * second consecutive one latches the fault. */
 static void test_nan_angles(void **unused) {
@@ -508,6 +565,7 @@ int main(void) {
         cmocka_unit_test(test_scheduler_errors_done),
         cmocka_unit_test(test_not_reset_or_null_is_done),
         cmocka_unit_test(test_reset_refused),
+        cmocka_unit_test(test_reset_refused_while_running_keeps_the_fault),
         cmocka_unit_test(test_nan_angles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
