@@ -415,9 +415,19 @@ ph15_status ph15_reset_pure(const ph15_params *params, const ph15_real q[3],
         const int keep = s->thermal_magic == PH15_THERMAL_MAGIC;
         const ph15_real lim = cfg->thermal_max_c - cfg->thermal_ambient_c;
         const ph15_real lim_h = lim * cfg->thermal_r_ha / (cfg->thermal_r_wh + cfg->thermal_r_ha);
+        /* the kept rises are above the ambient they were taken at: with another ambient
+         * (ph15_init with a new set) they are shifted so the absolute temperatures stay */
+        const ph15_real shift = keep ? s->T_ambient_ref - cfg->thermal_ambient_c : PH15_R(0.0);
         for (i = 0; i < 3; ++i) {
             Tw[i] = keep ? s->T_w[i] : PH15_R(0.0);
             Th[i] = keep ? s->T_h[i] : PH15_R(0.0);
+            if (ph15_finite(shift) && thermal_rise_plausible(cfg, Tw[i]) &&
+                thermal_rise_plausible(cfg, Th[i])) {
+                Tw[i] = ph15_max(Tw[i] + shift, PH15_R(0.0)); /* finite: no NaN to clamp */
+                Th[i] = ph15_max(Th[i] + shift, PH15_R(0.0));
+            } else {
+                Tw[i] = PH15_R(-1.0); /* not a plausible state: replaced below */
+            }
             if (!thermal_rise_plausible(cfg, Tw[i]) || !thermal_rise_plausible(cfg, Th[i])) {
                 Tw[i] = lim;
                 Th[i] = lim_h;
@@ -442,6 +452,7 @@ ph15_status ph15_reset_pure(const ph15_params *params, const ph15_real q[3],
         s->T_h[i] = Th[i];
     }
     s->thermal_magic = PH15_THERMAL_MAGIC;
+    s->T_ambient_ref = cfg->thermal_ambient_c;
     ph15_thermal_update(params, s, PH15_R(0.0), &flags); /* the limits; tau_prev is 0 */
     s->magic = PH15_STATE_MAGIC;
     return PH15_OK;
@@ -507,6 +518,7 @@ ph15_status ph15_thermal_set_pure(const ph15_params *params, ph15_state *s,
         s->T_h[i] = T_housing_c[i] - cfg->thermal_ambient_c;
     }
     s->thermal_magic = PH15_THERMAL_MAGIC;
+    s->T_ambient_ref = cfg->thermal_ambient_c;
     ph15_thermal_update(params, s, PH15_R(0.0), &flags); /* the limits at these temperatures */
     return PH15_OK;
 }

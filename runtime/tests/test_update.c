@@ -589,6 +589,84 @@ static void test_thermal_state_kept_new_parameters_used(void **unused) {
     assert_true((g_sim.out.flags & PH15_FLAG_THERMAL) != 0u);
 }
 
+/* Claim (ph15_update.h, ph15.h T_ambient_ref): a new thermal_ambient_c does not change the
+ * modelled absolute temperatures, through an apply and through ph15_init + ph15_reset:
+ * windings at 98 degC (housings 60 degC) under an ambient of 40 degC are still at 98 degC
+ * (60 degC) under 25 degC, so the limit stays folded back (before: the rises were kept, the
+ * windings read 83 degC and the full stall torque came back). A new ambient above a
+ * motor's temperature puts that motor at the new ambient (a rise is never negative). */
+static void test_thermal_ambient_change_keeps_temperatures(void **unused) {
+    ph15_config cfg;
+    ph15_config_error err;
+    ph15_real w[3], h[3], lim_before[3];
+    uint32_t v = 0u;
+    int i, way;
+    (void)unused;
+    for (way = 0; way < 2; ++way) { /* 0: ph15_update apply; 1: ph15_init + ph15_reset */
+        assert_int_equal(ph15_update_init(&g_mb), PH15_OK);
+        init_controller(&g_c, 0);
+        for (i = 0; i < 3; ++i) {
+            w[i] = PH15_R(98.0);
+            h[i] = PH15_R(60.0);
+        }
+        assert_int_equal(ph15_thermal_set(&g_c, w, h), PH15_OK);
+        ph15_copy3(g_c.state.tau_lim, lim_before);
+        tagged_cfg(&cfg, 0);
+        assert_true(cfg.thermal_ambient_c == PH15_R(40.0));
+        cfg.thermal_ambient_c = PH15_R(25.0);
+        if (way == 0) {
+            assert_int_equal(ph15_update_publish(&g_mb, &cfg, &err, &v), PH15_OK);
+            assert_int_equal(ph15_update_apply(&g_c, &g_mb, NULL), PH15_UPDATE_TAKEN);
+        } else {
+            assert_int_equal(ph15_init(&g_c, &cfg, &err), PH15_OK);
+            assert_int_equal(ph15_reset(&g_c, t_pose(), 100u), PH15_OK);
+        }
+        for (i = 0; i < 3; ++i) {
+            const double Tw = (double)(g_c.params.cfg.thermal_ambient_c + g_c.state.T_w[i]);
+            const double Th = (double)(g_c.params.cfg.thermal_ambient_c + g_c.state.T_h[i]);
+            assert_true(fabs(Tw - 98.0) <= 8.0 * T_EPS * 98.0);
+            assert_true(fabs(Th - 60.0) <= 8.0 * T_EPS * 60.0);
+        }
+        g_sim.c = g_c;
+        memset(&g_sim.in, 0, sizeof(g_sim.in));
+        g_sim.in.sample_id = 101u;
+        g_sim.in.device_ok = 1;
+        g_sim.in.dt = T_DT;
+        ph15_copy3(t_pose(), g_sim.in.q);
+        if (way == 1) { /* after a reset the state is ready; after an apply it was already */
+            assert_int_equal(ph15_step(&g_sim.c, &g_sim.in, &g_sim.out), PH15_OK);
+        } else {
+            assert_int_equal(ph15_reset(&g_sim.c, t_pose(), 100u), PH15_OK);
+            assert_int_equal(ph15_step(&g_sim.c, &g_sim.in, &g_sim.out), PH15_OK);
+        }
+        for (i = 0; i < 3; ++i) {
+            /* 98 degC: 80 % of the way from 90 to 100 degC, as before the change (the
+             * winding cooled by at most one cycle) */
+            assert_true(fabs((double)g_sim.out.T_winding[i] - 98.0) < 0.01);
+            assert_true(fabs((double)g_sim.out.tau_limit[i] - (double)lim_before[i]) <
+                        0.01 * (double)cfg.tau_max[i]);
+        }
+    }
+    /* a hotter ambient than the motor: the rise becomes 0 (the motor at the new ambient) */
+    assert_int_equal(ph15_update_init(&g_mb), PH15_OK);
+    init_controller(&g_c, 0);
+    for (i = 0; i < 3; ++i) {
+        w[i] = PH15_R(50.0);
+        h[i] = PH15_R(45.0);
+    }
+    assert_int_equal(ph15_thermal_set(&g_c, w, h), PH15_OK);
+    tagged_cfg(&cfg, 0);
+    cfg.thermal_ambient_c = PH15_R(60.0);
+    cfg.thermal_warn_c = PH15_R(95.0); /* the config rules: ambient < warn, margin at tau_cont */
+    cfg.thermal_max_c = PH15_R(120.0);
+    assert_int_equal(ph15_update_publish(&g_mb, &cfg, &err, &v), PH15_OK);
+    assert_int_equal(ph15_update_apply(&g_c, &g_mb, NULL), PH15_UPDATE_TAKEN);
+    for (i = 0; i < 3; ++i) {
+        assert_true(g_c.state.T_w[i] == PH15_R(0.0) && g_c.state.T_h[i] == PH15_R(0.0));
+        assert_true(g_c.state.T_ambient_ref == PH15_R(60.0));
+    }
+}
+
 /* Claim: the pure form gives the same params and state as the controller form. */
 static void test_pure_form(void **unused) {
     static ph15_params p;
@@ -627,6 +705,7 @@ int main(void) {
         cmocka_unit_test(test_version_wrap),
         cmocka_unit_test(test_pure_form),
         cmocka_unit_test(test_thermal_state_kept_new_parameters_used),
+        cmocka_unit_test(test_thermal_ambient_change_keeps_temperatures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

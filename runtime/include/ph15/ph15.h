@@ -436,6 +436,11 @@ typedef struct ph15_state {
      * not cool the motors); a state that never held it (thermal_magic unset) starts at
      * ambient */
     uint32_t thermal_magic;  /**< PH15_THERMAL_MAGIC once the temperatures below are valid */
+    ph15_real T_ambient_ref; /**< [degC] the ambient T_w and T_h are rises above (the
+                                  config's when they were set): a config with another
+                                  thermal_ambient_c (ph15_update apply, or ph15_init
+                                  then ph15_reset) shifts the rises so the absolute
+                                  temperatures are kept (a rise below 0 becomes 0) */
     ph15_real T_w[3];        /**< [K] winding temperature rise above ambient */
     ph15_real T_h[3];        /**< [K] housing temperature rise above ambient */
     ph15_real tau_lim[3];    /**< [N m] torque limits of the current cycle */

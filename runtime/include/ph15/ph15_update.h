@@ -68,7 +68,8 @@
  *   - joint / workspace limits, dt bounds, reject counters: a sample that the new set
  *     rejects is rejected from the next cycle on (and latches by its counters): the safe
  *     reactions of ph15.h apply unchanged.
- *   - motor thermal model: the modelled temperatures are kept (the motors did not cool);
+ *   - motor thermal model: the modelled absolute temperatures are kept (the motors did
+ *     not cool; a new thermal_ambient_c shifts the stored rises: ph15.h T_ambient_ref);
  *     new motor or thermal parameters, and the limits they fold back to, take effect in
  *     the next ph15_step.
  *   - latched fault: the fault stays latched (only ph15_reset leaves it); the new set's

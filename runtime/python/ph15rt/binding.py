@@ -385,6 +385,7 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("time_comp", R, None),
         ("tau_ndob_last", R, "3"),
         ("thermal_magic", U32, None),
+        ("T_ambient_ref", R, None),
         ("T_w", R, "3"),
         ("T_h", R, "3"),
         ("tau_lim", R, "3"),

@@ -82,11 +82,12 @@ def _run_stateful(lib, cfg, events, garbage: bool):
                 # is what reset carries over on purpose (ph15.h: a recovery does not cool
                 # the motors), so it is kept as it was
                 st = c.raw.state
-                kept = (st.thermal_magic, st.T_w[:], st.T_h[:])
+                kept = (st.thermal_magic, st.T_ambient_ref, st.T_w[:], st.T_h[:])
                 _garbage(st)
                 st.thermal_magic = kept[0]
-                st.T_w[:] = kept[1]
-                st.T_h[:] = kept[2]
+                st.T_ambient_ref = kept[1]
+                st.T_w[:] = kept[2]
+                st.T_h[:] = kept[3]
             c.reset(*ev)
         elif kind == "mode":
             c.set_mode(ev)
