@@ -149,13 +149,17 @@ void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
                        const ph15_real f_hat[3], int fhat_valid, ph15_real tau_comp[3],
                        uint32_t *flags) {
     const ph15_config *cfg = &p->cfg;
+    /* the timers below advance by at most one normal interval per cycle: the dt of a
+     * cycle after a stall includes the held time (dt_pending), and one sample must not
+     * complete a dwell, a settling or a blend that promise persistence over samples */
+    const ph15_real dt_c = ph15_min(dt, cfg->dt_max);
     int32_t want = s->mode_request;
     ph15_real target[3], offline[3];
     ph15_real w;
     int i;
     if (want == PH15_NDOB_AUTO) {
         if (fhat_valid) { /* near a singular pose the detector holds its decision */
-            detector(p, s, dt, tau_ndob, f_hat);
+            detector(p, s, dt_c, tau_ndob, f_hat);
         }
         want = s->hands_on > 0 ? PH15_NDOB_OFFLINE : PH15_NDOB_ONLINE;
         if (s->hands_on > 0) {
@@ -182,7 +186,7 @@ void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
     w = cfg->blend_time > PH15_R(0.0) ? s->blend_t / cfg->blend_time : PH15_R(1.0);
     if (w < PH15_R(1.0)) {
         *flags |= PH15_FLAG_BLENDING;
-        s->blend_t += dt;
+        s->blend_t += dt_c;
     } else {
         w = PH15_R(1.0);
     }

@@ -196,7 +196,10 @@ typedef struct ph15_config {
 
     /* hands-on detector (PH15_NDOB_AUTO): |f_hat - f_baseline| with hysteresis + dwell;
      * after a reset or a switch to AUTO the baselines first follow the estimate for
-     * ph15_params.handson_settle (5 observer time constants), then detection starts */
+     * ph15_params.handson_settle (5 observer time constants), then detection starts. The
+     * detector's timers and the blend count each accepted cycle as at most dt_max: a
+     * stall's credited time (dt_pending) does not stand in for samples (one sample after
+     * a 100 ms stall is not a 50 ms dwell) */
     ph15_real handson_on_N;        /**< deviation [N] above which a hand is assumed */
     ph15_real handson_off_N;       /**< deviation [N] below which it is assumed gone */
     ph15_real handson_dwell_on;    /**< [s] the deviation must persist to switch OFFLINE */

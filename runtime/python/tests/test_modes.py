@@ -178,3 +178,39 @@ def test_handson_detector_latency_no_chatter(noisy, plant_model, proof):
     proof.record(f"{label}: the hand moved the tip {moved * 1e3:.1f} mm; drift in the "
                  f"{log.t[-1] - log.t[k_rest]:.1f} s after re-engaging ONLINE "
                  f"{drift * 1e3:.2f} mm")
+
+
+@pytest.mark.parametrize("stall", [False, True], ids=["no_stall", "after_100ms_stall"])
+def test_handson_dwell_counts_samples_not_a_stall(stall, proof):
+    """ph15.h (hands-on detector): the dwell times count each accepted cycle as at most
+    dt_max, so one deviating sample never switches OFFLINE, also when a stall before it
+    credits 100 ms (more than handson_dwell_on = 50 ms) to that cycle. The arm rests 1 s in
+    AUTO (settled, detecting); then one sample with a host velocity (0, 8, -8) rad/s (inside
+    v_max) puts |f_hat - baseline| far above handson_on_N. Before the fix the stalled case
+    switched OFFLINE on that one sample (the dwell reached 0.101 s)."""
+    cfg = binding.Controller.config_default()
+    cfg.ndob_mode = M.AUTO
+    c = binding.Controller(cfg)
+    q0 = np.array([0.0, 0.3, 0.4])
+    c.reset(q0)
+    dt = float(cfg.dt_nominal)
+    st, out = c.step(q0, dt, qd=np.zeros(3))
+    x0 = np.array(out.x)  # hold the tip where it is (the law pushes nothing)
+    for _ in range(1000):
+        st, out = c.step(q0, dt, qd=np.zeros(3), x_d=x0)
+        assert st == binding.Status.OK
+    assert int(c.state.hands_on) == 0  # settled: detecting
+    if stall:
+        st, _ = c.step(q0, 0.1, qd=np.zeros(3), x_d=x0)  # dt > dt_max: rejected, credited
+        assert st == binding.Status.REJECTED
+        assert float(c.state.dt_pending) == pytest.approx(0.1)
+    st, out = c.step(q0, dt, qd=np.array([0.0, 8.0, -8.0]), x_d=x0)
+    assert st == binding.Status.OK
+    dev = float(np.linalg.norm(np.asarray(out.f_hat) - np.asarray(c.state.baseline)))
+    assert dev > float(cfg.handson_on_N)  # the sample does deviate
+    assert float(c.state.dwell) <= float(cfg.dt_max)  # one cycle counts at most dt_max
+    assert int(out.ndob_mode) == M.ONLINE and not (int(out.flags) & binding.Flag.HANDS_ON)
+    proof.record(f"{'after a 100 ms stall' if stall else 'no stall'}: one sample with "
+                 f"|f_hat - baseline| = {dev:.2f} N > {float(cfg.handson_on_N)} N: dwell "
+                 f"{float(c.state.dwell) * 1e3:.1f} ms < {float(cfg.handson_dwell_on) * 1e3:.0f}"
+                 " ms, still ONLINE")
