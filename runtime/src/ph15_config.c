@@ -374,6 +374,19 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     if (c->ok && 2 * cfg->circle_radius > cfg->ref_pos_limit) {
         fail(c, "circle_radius", "circle leaves ref_pos_limit");
     }
+    if (c->ok) {
+        /* eq. 12's own speed R w and acceleration R w^2, w = 2 pi / t1: the generated
+         * reference obeys the limits an input reference must (a period in ms instead of
+         * s once ran at 12.6 m/s; a tiny one overflowed to an infinite xdd_d) */
+        const ph15_real w = PH15_R(6.283185307179586) / cfg->circle_period;
+        if (!(cfg->circle_radius * w <= cfg->ref_vel_limit)) {
+            fail(c, "circle_period", "the circle's speed R 2 pi / circle_period exceeds "
+                                     "ref_vel_limit");
+        } else if (!(cfg->circle_radius * w * w <= cfg->ref_acc_limit)) {
+            fail(c, "circle_period", "the circle's acceleration R (2 pi / circle_period)^2 "
+                                     "exceeds ref_acc_limit");
+        }
+    }
     if (finite_n(c, "setpoint", cfg->setpoint, 3)) {
         for (i = 0; i < 3; ++i) {
             if (PH15_FABS(cfg->setpoint[i]) > cfg->ref_pos_limit) {
@@ -391,7 +404,8 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     nonneg_n(c, "blend_time", &cfg->blend_time, 1);
     enum_in(c, "offline_frame", cfg->offline_frame, PH15_OFFLINE_JOINT, PH15_OFFLINE_CARTESIAN);
 
-    nonneg_n(c, "handson_off_N", &cfg->handson_off_N, 1);
+    /* > 0: the release test is |f_hat - baseline| < handson_off_N, never true for 0 */
+    positive_n(c, "handson_off_N", &cfg->handson_off_N, 1);
     positive_n(c, "handson_on_N", &cfg->handson_on_N, 1);
     if (c->ok && !(cfg->handson_on_N > cfg->handson_off_N)) {
         fail(c, "handson_on_N", "must exceed handson_off_N (hysteresis)");
@@ -401,7 +415,12 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     positive_n(c, "handson_baseline_tau", &cfg->handson_baseline_tau, 1);
 
     positive_n(c, "dls_det_threshold", &cfg->dls_det_threshold, 1);
-    positive_n(c, "dls_lambda_max", &cfg->dls_lambda_max, 1);
+    if (positive_n(c, "dls_lambda_max", &cfg->dls_lambda_max, 1) &&
+        cfg->dls_lambda_max > PH15_LENGTH_LIMIT_M) {
+        /* lambda^2 enters the damped normal equations next to J J^T (~ 0.1 m^2): a huge
+         * one overflowed their adjugate to Inf, and Inf * (1 / det) = NaN */
+        fail(c, "dls_lambda_max", "beyond 2 m (millimetres instead of metres?)");
+    }
 
     enum_in(c, "use_host_qd", cfg->use_host_qd, 0, 1);
     positive_n(c, "v_max", cfg->v_max, 3);

@@ -155,7 +155,7 @@ static const sign_case k_sign_cases[] = {
     SC(ref_pos_limit, 1, 1), SC(ref_vel_limit, 1, 1), SC(ref_acc_limit, 1, 1),
     SC(circle_radius, 1, 1), SC(circle_period, 1, 1), SC(setpoint_ramp_time, 1, 0),
     SC(ref_smoothing_tau, 1, 0), SC(ndob_Mhat, 3, 1), SC(ndob_Y, 3, 1), SC(blend_time, 1, 0),
-    SC(handson_on_N, 1, 1), SC(handson_off_N, 1, 0), SC(handson_dwell_on, 1, 0),
+    SC(handson_on_N, 1, 1), SC(handson_off_N, 1, 1), SC(handson_dwell_on, 1, 0),
     SC(handson_dwell_off, 1, 0), SC(handson_baseline_tau, 1, 1), SC(dls_det_threshold, 1, 1),
     SC(dls_lambda_max, 1, 1), SC(v_max, 3, 1), SC(jump_margin, 3, 0), SC(dt_nominal, 1, 1),
     SC(dt_min, 1, 1), SC(dt_max, 1, 1), SC(dt_stall_max, 1, 1), SC(qd_filter_cutoff_hz, 1, 1),
@@ -193,9 +193,8 @@ static void test_sign_requirements(void **unused) {
             snprintf(what, sizeof(what), "%s[%d] = 0", sc->field, i);
             if (sc->strict) {
                 expect_reject(&cfg, sc->field, "must be > 0", what);
-            } else if (strcmp(sc->field, "handson_off_N") != 0) {
-                /* >= 0 fields accept 0 (handson_off_N = 0 is fine as well, but listed
-                 * separately below because of the hysteresis condition) */
+            } else {
+                /* >= 0 fields accept 0 */
                 if (ph15_config_validate(&cfg, &err) != PH15_OK) {
                     print_error("%s: rejected (%s: %s)\n", what, err.field, err.reason);
                     fail();
@@ -441,6 +440,24 @@ static void test_cross_field(void **unused) {
     cfg = base;
     cfg.circle_radius = cfg.ref_pos_limit; /* circle spans 2 R */
     expect_reject(&cfg, "circle_radius", "ref_pos_limit", "circle too large");
+    cfg = base;
+    cfg.circle_period = PH15_R(0.01); /* 5 ms instead of 5 s: R w = 12.6 m/s */
+    expect_reject(&cfg, "circle_period", "ref_vel_limit", "circle too fast");
+    cfg = base;
+    cfg.circle_period = PH15_R(1e-30); /* w^2 overflows in float: still rejected */
+    expect_reject(&cfg, "circle_period", "ref_vel_limit", "circle period tiny");
+    cfg = base; /* speed within the limit, acceleration beyond it: R w <= 2, R w^2 > 50 */
+    cfg.circle_radius = PH15_R(0.1);
+    cfg.circle_period = PH15_R(0.35); /* R w = 1.80 m/s, R w^2 = 32.2: accepted */
+    if (ph15_config_validate(&cfg, &err) != PH15_OK) {
+        print_error("circle R = 0.1 m, t1 = 0.35 s rejected: %s: %s\n", err.field, err.reason);
+        fail();
+    }
+    cfg.ref_acc_limit = PH15_R(30.0);
+    expect_reject(&cfg, "circle_period", "ref_acc_limit", "circle acceleration");
+    cfg = base;
+    cfg.dls_lambda_max = PH15_R(2.5);
+    expect_reject(&cfg, "dls_lambda_max", "2 m", "dls_lambda_max in mm");
     cfg = base;
     cfg.setpoint[1] = cfg.ref_pos_limit * PH15_R(1.01);
     expect_reject(&cfg, "setpoint", "ref_pos_limit", "setpoint outside");

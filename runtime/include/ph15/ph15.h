@@ -486,7 +486,8 @@ size_t ph15_sizeof_controller(void);
 void ph15_config_default(ph15_config *cfg);
 
 /** Validate cfg and derive the constants into c->params. On PH15_ERR_CONFIG, err (if not
- *  NULL) names the field and reason and c is left unusable. Does not touch the state. */
+ *  NULL) names the field and reason and c is left unusable. Of the state it only marks it
+ *  not reset (ph15_reset is required after every init; the thermal model is kept). */
 ph15_status ph15_init(ph15_controller *c, const ph15_config *cfg, ph15_config_error *err);
 
 /** Validate a config without a controller (same checks as ph15_init). */
