@@ -71,6 +71,17 @@ foreach(variant ph15 ph15f)
   endif()
 endforeach()
 
+if(PH15_ADAPTERS_TESTS)
+  # a float-compiled wrapper linked against the double runtime: ph15_sl_init refuses
+  add_executable(test_simulink_abi_mismatch ${SL_DIR}/tests/test_simulink_abi.c
+                 ${SL_DIR}/ph15_sl.c)
+  target_include_directories(test_simulink_abi_mismatch PRIVATE ${SL_DIR})
+  target_compile_definitions(test_simulink_abi_mismatch PRIVATE PH15_USE_FLOAT)
+  target_compile_options(test_simulink_abi_mismatch PRIVATE ${PH15AD_STRICT} -Wno-conversion)
+  target_link_libraries(test_simulink_abi_mismatch PRIVATE ph15 PkgConfig::CMOCKA)
+  add_test(NAME test_simulink_abi_mismatch COMMAND test_simulink_abi_mismatch)
+endif()
+
 if(PH15_OPENHAPTICS_SDK)
   set(HD_ROOT "" CACHE PATH "OpenHaptics installation (include/HD/hd.h, lib/libHD)")
   find_path(HD_INCLUDE_DIR HD/hd.h HINTS ${HD_ROOT} ENV OH_SDK_BASE PATH_SUFFIXES include)

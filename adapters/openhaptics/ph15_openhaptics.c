@@ -59,6 +59,11 @@ ph15_status ph15_oh_init(ph15_oh *oh, const ph15_oh_config *ocfg, const ph15_con
         return PH15_ERR_NULL;
     }
     memset(oh, 0, sizeof *oh);
+    if (ph15_abi_version() != PH15_ABI_VERSION || ph15_sizeof_real() != sizeof(ph15_real) ||
+        ph15_sizeof_controller() != sizeof(ph15_controller)) {
+        /* the double and float runtimes export the same names: a mismatch links */
+        return config_error(err, "abi", "libph15 was built for other structs (ABI/ph15_real)");
+    }
     st = validate(ocfg, err);
     if (st != PH15_OK) {
         return st;

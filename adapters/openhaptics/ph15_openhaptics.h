@@ -123,8 +123,10 @@ typedef struct ph15_oh {
 /** Defaults: see ph15_oh_convention; dt_source NOMINAL; device HD_INVALID_HANDLE. */
 void ph15_oh_config_default(ph15_oh_config *ocfg);
 
-/** Validate ocfg (err->field e.g. "convention.sign[0]") and ph15_init the controller.
- *  Does not touch the device; the controller still needs ph15_oh_reset_cb. */
+/** Validate ocfg (err->field e.g. "convention.sign[0]"; "abi" when the runtime library
+ *  linked was built for other structs, e.g. double against a float build) and ph15_init
+ *  the controller. Does not touch the device; the controller still needs
+ *  ph15_oh_reset_cb. */
 ph15_status ph15_oh_init(ph15_oh *oh, const ph15_oh_config *ocfg, const ph15_config *cfg,
                          ph15_config_error *err);
 

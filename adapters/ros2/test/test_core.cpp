@@ -174,11 +174,20 @@ static void test_lifecycle_and_faults() {
     CHECK(effort[1] == 0.0);
     CHECK(core.activate(p) == PH15_OK);
     CHECK(core.update(p, nullptr, 1e-3, true, effort) == PH15_OK);
+    {
+        // a second activate while running is refused and changes nothing (no mid-run reset)
+        const std::uint32_t cycles = core.output().cycles;
+        CHECK(core.activate(p) == PH15_ERR_STATE);
+        CHECK(core.is_active());
+        CHECK(core.update(p, nullptr, 1e-3, true, effort) == PH15_OK);
+        CHECK(core.output().cycles == cycles + 1u);
+    }
     CHECK(core.update(p, nullptr, 1e-3, false, effort) == PH15_FAULTED);  // device error
     CHECK(core.output().fault == PH15_CAUSE_DEVICE);
     CHECK(std::isfinite(effort[0]) && std::isfinite(effort[1]) && std::isfinite(effort[2]));
     CHECK(core.update(p, nullptr, 1e-3, true, effort) == PH15_FAULTED);  // latched
-    CHECK(core.activate(p) == PH15_OK);                                  // explicit recovery
+    core.deactivate();                                                   // explicit recovery:
+    CHECK(core.activate(p) == PH15_OK);                                  // the lifecycle's
     CHECK(core.update(p, nullptr, 1e-3, true, effort) == PH15_OK);
     CHECK(core.update(p, nullptr, 5e-3, true, effort) == PH15_REJECTED);  // dt out of range
     CHECK(core.output().reject_cause == PH15_CAUSE_DT);
@@ -198,6 +207,15 @@ static void test_lifecycle_and_faults() {
     CHECK(std::fabs(static_cast<double>(o.qd[0]) + 0.1) < 1e-6);
     CHECK(std::fabs(static_cast<double>(o.qd[1]) + 0.2) < 1e-6);
     CHECK(std::fabs(static_cast<double>(o.qd[2]) - 0.1) < 1e-6);  // 0.3 + (-0.2)
+    // a velocity interface not yet written (NaN, ros2_control's initial value): that sample
+    // uses the runtime's filter instead of being rejected (and two of them faulting)
+    const double v_nan[3] = {NAN, 0.0, 0.0};
+    for (int k = 0; k < 3; ++k) {
+        CHECK(core.update(p, v_nan, 1e-3, true, effort) == PH15_OK);
+        CHECK((core.output().flags & PH15_FLAG_QD_FILTERED) != 0u);
+    }
+    CHECK(core.update(p, v, 1e-3, true, effort) == PH15_OK);  // a written one is used again
+    CHECK((core.output().flags & PH15_FLAG_QD_FILTERED) == 0u);
 }
 
 int main() {

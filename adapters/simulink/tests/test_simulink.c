@@ -50,8 +50,8 @@ static void test_unit_delay_wiring_equals_stateful(void **unused) {
     sample(0, &in);
     memcpy(q0, in.q, sizeof q0);
     assert_int_equal(ph15_reset(&ctl, q0, 0u), PH15_OK);
-    assert_int_equal(ph15_sl_reset(&params, q0, 0u, &s_a), PH15_OK);
-    assert_int_equal(ph15_sl_reset(&params, q0, 0u, &s_arr_a), PH15_OK);
+    assert_int_equal(ph15_sl_reset(&params, NULL, q0, 0u, &s_a), PH15_OK);
+    assert_int_equal(ph15_sl_reset(&params, NULL, q0, 0u, &s_arr_a), PH15_OK);
     for (k = 1; k <= N_STEPS; ++k) {
         const int32_t st_ref = (sample(k, &in), ph15_step(&ctl, &in, &o_ref));
         const int32_t st_sl = ph15_sl_step(&params, &s_a, &in, &s_b, &o_sl);
@@ -94,23 +94,77 @@ static void test_invalid_config_and_null(void **unused) {
     ph15_config_default(&cfg);
     cfg.K[1] = 1.0; /* K not symmetric */
     assert_int_equal(ph15_sl_init(&cfg, &params), PH15_ERR_CONFIG);
-    assert_int_equal(ph15_sl_reset(&params, q0, 0u, &s_a), PH15_ERR_STATE);
+    assert_int_equal(ph15_sl_reset(&params, NULL, q0, 0u, &s_a), PH15_ERR_STATE);
     sample(1, &in);
+    memset(&out, 0x5a, sizeof out); /* what the output bus held before */
     assert_int_equal(ph15_sl_step(&params, &s_a, &in, &s_b, &out), PH15_ERR_STATE);
-    assert_int_equal(ph15_sl_step_arrays(&params, &s_a, &s_b, 1u, in.dt, in.q, in.x_d, in.xd_d,
-                                         in.xdd_d, 1, tau, NULL, NULL, NULL),
-                     PH15_ERR_STATE);
-    assert_true(tau[0] == 7 && tau[2] == 7); /* untouched on a negative status */
+    {
+        static const ph15_output zero; /* no controller: every output 0, tau included */
+        assert_memory_equal(&out, &zero, sizeof out);
+    }
+    {
+        ph15_real f_hat[3] = {7, 7, 7};
+        uint32_t flags = 7u;
+        int32_t fault = 7;
+        assert_int_equal(ph15_sl_step_arrays(&params, &s_a, &s_b, 1u, in.dt, in.q, in.x_d,
+                                             in.xd_d, in.xdd_d, 1, tau, f_hat, &flags, &fault),
+                         PH15_ERR_STATE);
+        /* the ports do not keep their last values (a Simulink output would command the
+         * last torque): zero torque and force, and a fault code that is not a cause */
+        assert_true(tau[0] == 0 && tau[1] == 0 && tau[2] == 0);
+        assert_true(f_hat[0] == 0 && f_hat[1] == 0 && f_hat[2] == 0);
+        assert_int_equal(flags, 0u);
+        assert_int_equal(fault, PH15_SL_FAULT_NOT_RUNNING);
+    }
     assert_int_equal(ph15_sl_init(NULL, &params), PH15_ERR_NULL);
+    tau[1] = 7;
     assert_int_equal(ph15_sl_step_arrays(&params, &s_a, &s_b, 1u, in.dt, NULL, in.x_d, in.xd_d,
                                          in.xdd_d, 1, tau, NULL, NULL, NULL),
                      PH15_ERR_NULL);
+    assert_true(tau[1] == 0);
+    assert_int_equal(ph15_sl_reset(&params, NULL, q0, 0u, NULL), PH15_ERR_NULL);
+}
+
+/* Claim (ph15_sl.h ph15_sl_reset): the reset carries the motor thermal model of the state
+ * the model held (s_prev) into the new one, so a recovery wired into a fresh buffer does
+ * not cool the motors: windings seeded at 99 degC keep the folded-back limit; without
+ * s_prev a zeroed buffer starts at ambient with the full limit. */
+static void test_reset_carries_the_thermal_model(void **unused) {
+    static ph15_state fresh;
+    ph15_config cfg;
+    ph15_real q0[3] = {(ph15_real)0.1, (ph15_real)0.3, (ph15_real)0.4};
+    ph15_real w[3], h[3];
+    int i;
+    (void)unused;
+    ph15_config_default(&cfg);
+    assert_int_equal(ph15_sl_init(&cfg, &params), PH15_OK);
+    assert_int_equal(ph15_sl_reset(&params, NULL, q0, 0u, &s_a), PH15_OK);
+    for (i = 0; i < 3; ++i) {
+        w[i] = (ph15_real)99.0;
+        h[i] = (ph15_real)60.0;
+    }
+    assert_int_equal(ph15_thermal_set_pure(&params, &s_a, w, h), PH15_OK);
+    memset(&fresh, 0, sizeof fresh);
+    assert_int_equal(ph15_sl_reset(&params, &s_a, q0, 5u, &fresh), PH15_OK);
+    for (i = 0; i < 3; ++i) {
+        assert_true(fresh.T_w[i] == s_a.T_w[i] && fresh.T_h[i] == s_a.T_h[i]);
+        assert_true(fresh.tau_lim[i] < cfg.tau_max[i]); /* still folded back */
+    }
+    assert_int_equal(fresh.last_id, 5u);
+    assert_int_equal(ph15_sl_reset(&params, &s_a, q0, 6u, &s_a), PH15_OK); /* in place */
+    assert_true(s_a.tau_lim[1] < cfg.tau_max[1]);
+    memset(&fresh, 0, sizeof fresh);
+    assert_int_equal(ph15_sl_reset(&params, NULL, q0, 7u, &fresh), PH15_OK);
+    for (i = 0; i < 3; ++i) {
+        assert_true(fresh.T_w[i] == (ph15_real)0.0 && fresh.tau_lim[i] == cfg.tau_max[i]);
+    }
 }
 
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_unit_delay_wiring_equals_stateful),
         cmocka_unit_test(test_invalid_config_and_null),
+        cmocka_unit_test(test_reset_carries_the_thermal_model),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

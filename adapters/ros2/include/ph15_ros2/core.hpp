@@ -93,6 +93,12 @@ public:
             if (error != nullptr) *error = why;
             return false;
         }
+        if (ph15_abi_version() != PH15_ABI_VERSION || ph15_sizeof_real() != sizeof(ph15_real) ||
+            ph15_sizeof_controller() != sizeof(ph15_controller)) {
+            // the double and float runtimes export the same names: a mismatch links
+            if (error != nullptr) *error = "libph15 was built for other structs (ABI/ph15_real)";
+            return false;
+        }
         if (!ctl_) {
             ctl_.reset(new ph15_controller());  // the only allocation
         }
@@ -116,10 +122,11 @@ public:
     bool is_configured() const noexcept { return static_cast<bool>(ctl_); }
     bool is_active() const noexcept { return active_; }
 
-    /// on_activate: (re)start at the measured positions (hardware convention). Clears a
-    /// latched fault. No allocation.
+    /// on_activate: start at the measured positions (hardware convention), from inactive
+    /// only (ros2_control activates once; a second activate while running would reset
+    /// mid-motion: PH15_ERR_STATE, nothing changes). Clears a latched fault. No allocation.
     ph15_status activate(const double position[3]) noexcept {
-        if (!ctl_) return PH15_ERR_STATE;
+        if (!ctl_ || active_) return PH15_ERR_STATE;
         ph15_real q[3];
         opt_.joints.position_to_paper(position, q);
         const ph15_status st = ph15_reset(ctl_.get(), q, sample_id_);
@@ -143,7 +150,12 @@ public:
         in_.dt = static_cast<ph15_real>(dt);
         in_.device_ok = device_ok ? 1 : 0;
         opt_.joints.position_to_paper(position, in_.q);
-        in_.qd_valid = (opt_.use_velocity && velocity != nullptr) ? 1 : 0;
+        // a velocity interface holds NaN until the hardware writes it (ros2_control's
+        // initial value): per sample, use it only when finite, else the runtime's filter
+        in_.qd_valid = (opt_.use_velocity && velocity != nullptr && std::isfinite(velocity[0]) &&
+                        std::isfinite(velocity[1]) && std::isfinite(velocity[2]))
+                           ? 1
+                           : 0;
         if (in_.qd_valid) {
             opt_.joints.rate_to_paper(velocity, in_.qd);
         }
