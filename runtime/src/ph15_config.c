@@ -434,6 +434,13 @@ ph15_status ph15_config_validate(const ph15_config *cfg, ph15_config_error *err)
     if (c->ok && cfg->dt_max > PH15_R(0.1)) {
         fail(c, "dt_max", "must be <= 0.1 s");
     }
+    if (c->ok && cfg->ref_smoothing_tau > PH15_R(0.0) &&
+        !(cfg->ref_smoothing_tau >= cfg->dt_min)) {
+        /* the filter's derivatives divide by tau: a tau far below a sample smooths nothing
+         * and overflowed them to Inf (fuzz finding F6: 4e-314 s under V3 reported an
+         * infinite xdd_d from a PH15_OK cycle) */
+        fail(c, "ref_smoothing_tau", "0 (off) or at least dt_min");
+    }
     /* >= dt_max: the credit rule of ph15_step.c (dt in (0, dt_stall_max] is elapsed time)
      * must cover every plausible dt it covered before; <= 1 s: a longer gap is a lost loop
      * for the host's watchdog, not a stall whose motion the jump check could still bound */

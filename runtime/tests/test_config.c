@@ -456,6 +456,14 @@ static void test_cross_field(void **unused) {
     cfg.ref_acc_limit = PH15_R(30.0);
     expect_reject(&cfg, "circle_period", "ref_acc_limit", "circle acceleration");
     cfg = base;
+    cfg.ref_smoothing_tau = cfg.dt_min * PH15_R(0.5); /* positive but below a sample */
+    expect_reject(&cfg, "ref_smoothing_tau", "dt_min", "smoothing shorter than dt_min");
+    cfg.ref_smoothing_tau = cfg.dt_min; /* the shortest accepted */
+    if (ph15_config_validate(&cfg, &err) != PH15_OK) {
+        print_error("ref_smoothing_tau = dt_min rejected: %s: %s\n", err.field, err.reason);
+        fail();
+    }
+    cfg = base;
     cfg.dls_lambda_max = PH15_R(2.5);
     expect_reject(&cfg, "dls_lambda_max", "2 m", "dls_lambda_max in mm");
     cfg = base;

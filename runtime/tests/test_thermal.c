@@ -416,7 +416,8 @@ static void test_foldback_is_linear(void **unused) {
             double f = (temps[k] - warn) / (tmax - warn);
             double expect, tol;
             f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
-            expect = (double)cfg.tau_max[i] - f * ((double)cfg.tau_max[i] - (double)cfg.tau_cont[i]);
+            expect = (double)cfg.tau_max[i] -
+                     f * ((double)cfg.tau_max[i] - (double)cfg.tau_cont[i]);
             tol = 8.0 * T_EPS * (double)cfg.tau_max[i];
             assert_true(fabs((double)out.tau_limit[i] - expect) <= tol);
             assert_true(fabs((double)out.T_winding[i] - temps[k]) <= 8.0 * T_EPS * temps[k]);
