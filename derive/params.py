@@ -713,8 +713,13 @@ def _read_rigid_body(
         hint = _waiver_hint(exc.kind)
         rd.fail(ikey, f"{exc.reason} [{where}]{hint}")
     given_np = np.asarray(given, dtype=float)
-    given_np = 0.5 * (given_np + given_np.T)
-    i_com = parallel_axis_to_com(given_np, mass, com) if about == "pivot" else given_np
+    # symmetrise without forming I + I^T: that sum overflows to Inf for finite entries near
+    # the float maximum, which check_inertia_tensor (on the scaled tensor) accepts
+    given_np = given_np + 0.5 * (given_np.T - given_np)
+    with np.errstate(over="ignore", invalid="ignore"):
+        i_com = parallel_axis_to_com(given_np, mass, com) if about == "pivot" else given_np
+    if not (np.all(np.isfinite(given_np)) and np.all(np.isfinite(i_com))):
+        rd.fail(ikey, f"not finite after symmetrising or the parallel-axis move [{where}]")
     if about == "pivot":
         try:
             check_inertia_tensor(i_com, allow_triangle_violation=waiver is not None)

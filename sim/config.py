@@ -590,6 +590,10 @@ def _build(ctx: _Ctx, merged: Mapping[str, Any], name: str) -> tuple[Scenario, M
     overrides = ctrl_kw.pop("overrides", {})
     ctrl_kw["overrides"] = tuple(sorted(overrides.items()))
     controller = ControllerSpec(**ctrl_kw)
+    if "force" in merged and "kind" not in merged["force"]:
+        # a [force] table without kind used to load as "no force", amplitude and all
+        ctx.fail("force.kind", "missing: a [force] table needs its kind "
+                 f"({', '.join(k.value for k in ForceKind)})")
     force = Force(**merged.get("force", {}))
     scenario = Scenario(
         name=name,
@@ -614,10 +618,27 @@ def _build(ctx: _Ctx, merged: Mapping[str, Any], name: str) -> tuple[Scenario, M
     return scenario, windows
 
 
+def _runtime_dt_bounds(s: Scenario) -> tuple[float, float]:
+    """(dt_min, dt_max) [s] the runtime accepts: the scenario's overrides, else the
+    runtime's own defaults (ph15_config_default through the binding; a missing or stale
+    runtime library raises the binding's LibraryNotFoundError, which says how to build it:
+    nothing can run without it, and a check skipped in silence would hide the problem)."""
+    from ph15rt import binding
+
+    cfg = binding.Controller.config_default()
+    ov = dict(s.controller.overrides)
+    return float(ov.get("dt_min", cfg.dt_min)), float(ov.get("dt_max", cfg.dt_max))
+
+
 def _check(ctx: _Ctx, s: Scenario, w: MetricWindows) -> None:
     T = s.duration
     if s.dt >= T:
         ctx.fail("dt", f"controller period {s.dt:g} s is not shorter than the run ({T:g} s)")
+    dt_min, dt_max = _runtime_dt_bounds(s)
+    if not dt_min <= s.dt <= dt_max:
+        # every sample would be rejected as a dt fault: a run of faulted ticks, not a result
+        ctx.fail("dt", f"{s.dt:g} s is outside the runtime's accepted sample interval "
+                 f"[{dt_min:g}, {dt_max:g}] s (override controller.overrides dt_min/dt_max)")
     for i, (t, _) in enumerate(s.payload):
         if t > T:
             ctx.fail(f"payload[{i}].t", f"{t:g} s is after the end of the run ({T:g} s)")

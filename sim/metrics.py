@@ -158,10 +158,13 @@ def _stats(e: np.ndarray) -> dict[str, float]:
 
 
 def true_tip_force(log: LogLike) -> np.ndarray:
-    """f_true = f_ext + (0, -m(t) g, 0): the applied force plus the payload weight [N]."""
+    """f_true = f_ext + (0, -(m(t) - m_model) g, 0) [N]: the applied force plus the part of
+    the payload weight the controller's model does not know (controller.model_payload),
+    which is what the observer estimates; the model's own inertial error is not in it."""
     g = gravity_of(log.scenario.plant.parameter_set)
     f = np.array(log.f_ext, dtype=float, copy=True)
-    f[:, 1] -= np.asarray(log.payload, dtype=float) * g
+    known = float(log.scenario.controller.model_payload)
+    f[:, 1] -= (np.asarray(log.payload, dtype=float) - known) * g
     return f
 
 

@@ -863,6 +863,30 @@ def test_check_inertia_tensor_edge_cases() -> None:
     assert exc.value.kind == "symmetry"
 
 
+def test_huge_finite_tensor_in_a_file_gives_finite_p_or_an_error(tmp_path: Path) -> None:
+    """A body's inertia with finite entries near the float maximum passes the tensor check
+    (scaled) but once overflowed in the loader's own 0.5 (I + I^T): the set loaded with an
+    infinite inertia and parameter_vector returned non-finite p. It is now symmetrised
+    without the sum (the absurd but finite tensor gives a finite p), and a tensor that is
+    not finite after that or after the parallel-axis move is a ParameterFileError naming
+    the key."""
+    old = """inertia_kg_m2 = { value = [
+    [0.959e-4, 0.0, 0.0],
+    [0.0, 0.959e-4, 0.0],
+    [0.0, 0.0, 0.0051e-4],
+]"""
+    assert old in REAL_TEXT
+    huge = old.replace("0.959e-4", "1e308").replace("0.0051e-4", "1e308")
+    path = _write(tmp_path, REAL_TEXT.replace(old, huge))
+    try:
+        robot = dp.load_robot(path)
+    except dp.ParameterFileError as err:
+        assert err.key.startswith("sets.cavusoglu2002.bodies.c.inertia_kg_m2"), err.key
+        return
+    p = dp.parameter_vector(robot.sets["cavusoglu2002"], robot.device)
+    assert np.all(np.isfinite(p)), "accepted, but the parameter vector is not finite"
+
+
 def test_huge_finite_tensor_is_an_error_not_a_crash() -> None:
     """Fuzz finding P5: a finite principal moment near the float maximum (1.7e308) made
     0.5 (I + I^T) overflow to Inf, and numpy's eigvalsh raised LinAlgError ('Eigenvalues did

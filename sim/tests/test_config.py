@@ -204,6 +204,10 @@ BAD_CASES = [
     ("[force]\nkind = \"hand\"\nt_off = 1.0", "force.hand_k", "stiffness > 0"),
     ("[force]\nkind = \"half_sine\"", "force.t_off", "finite t_off"),
     ("[force]\nkind = \"pulse\"", "force.kind", "unknown value 'pulse'"),
+    # a [force] table without kind once loaded as "no force", amplitude and all
+    ("[force]\namplitude = [0.0, 2.0, 0.0]\nt_on = 1.0\nt_off = 2.0", "force.kind", "missing"),
+    # a period the runtime rejects as a dt fault on every sample (default dt in [0.5, 1.5] ms)
+    ("dt = 0.002", "dt", "outside the runtime's accepted sample interval"),
 ]
 
 

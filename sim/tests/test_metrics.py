@@ -119,6 +119,18 @@ def test_true_force_includes_the_payload_weight():
     assert f[0].tolist() == pytest.approx([0.5, -0.022 * G, 0.0], rel=1e-15)
 
 
+def test_true_force_excludes_the_payload_the_model_knows():
+    """With controller.model_payload = 0.015 kg of a 0.022 kg payload, the observer can only
+    see the 7 g the model does not know: f_true_y = -(0.022 - 0.015) g (before, the whole
+    weight was counted and a correct estimate scored an error of the known part)."""
+    sc = Scenario(name="fake/known", duration=1.0,
+                  controller=ControllerSpec(model_payload=0.015))
+    log = _log(scenario=sc)
+    log.payload[:] = 0.022
+    f = mt.true_tip_force(log)
+    assert f[0].tolist() == pytest.approx([0.0, -(0.022 - 0.015) * G, 0.0], rel=1e-12)
+
+
 def test_force_lag_and_ratio_of_a_first_order_observer(proof):
     """For f_hat = L/(s + L) f_true (sinusoid) the measured lag and amplitude ratio are the
     first-order values atan(w/L)/w and L/sqrt(L^2 + w^2)."""
