@@ -174,19 +174,27 @@ def shift_allowance(got: dict[str, np.ndarray], ref: dict[str, np.ndarray]
     by one cycle: the later one starts from the compensation of one cycle later and lags by
     one blend step, so until both have left the blend their torques may differ by one
     cycle's change of the compensation plus one cycle's change of tau_NDOB (the blend's
-    start value): max over the window of |Δtau_comp| + |Δtau_ndob| in either trace.
-    Returns (allowance per cycle, cycles where the flags differ, cycles where they differ
-    in other bits (never allowed)).
+    start value): max over the window of |Δtau_comp| + |Δtau_ndob|.
+    Both the allowance and the right to it come from the double REFERENCE only, never from
+    the build under test (a target bug that raised a timer flag and shifted its torque would
+    otherwise have earned its own error as tolerance): a timer-flag difference is a shift
+    only where the reference itself turns that flag on or off within one cycle; elsewhere
+    it counts as a foreign mismatch. Returns (allowance per cycle, cycles where the flags
+    differ, cycles where they differ otherwise (never allowed)).
     """
     n = len(ref["flags"])
     diff = got["flags"] ^ ref["flags"]
     shifts = [int(k) for k in np.nonzero(diff)[0]]
-    foreign = [k for k in shifts if int(diff[k]) & ~TIMER_FLAGS]
+    timer_ref = ref["flags"] & TIMER_FLAGS
+    edges = np.nonzero(np.diff(timer_ref))[0] + 1  # cycles where the reference's timer
+    near_edge = np.zeros(n, dtype=bool)  # flags change, and the cycle before and after
+    for e in edges:
+        near_edge[max(int(e) - 1, 0):int(e) + 2] = True
+    foreign = [k for k in shifts if int(diff[k]) & ~TIMER_FLAGS or not near_edge[k]]
     allowance = np.zeros(n)
     step = np.zeros(n)
-    for tr in (ref, got):
-        d = sum(np.abs(np.diff(tr[f], axis=0)).max(axis=1) for f in ("tau_comp", "tau_ndob"))
-        step[1:] = np.maximum(step[1:], d)
+    d = sum(np.abs(np.diff(ref[f], axis=0)).max(axis=1) for f in ("tau_comp", "tau_ndob"))
+    step[1:] = d
     blending = ((ref["flags"] | got["flags"]) & TIMER_FLAGS) != 0
     for k in shifts:
         if k in foreign:

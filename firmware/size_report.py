@@ -202,7 +202,12 @@ PUSH = re.compile(r"^\s*(push|stmdb\s+sp!,|vpush|vstmdb\s+sp!,)\s*\{([^}]*)\}")
 SUBSP = re.compile(r"^\s*sub(?:\.w|w)?\s+sp,\s*(?:sp,\s*)?#(\d+)")
 STRPRE = re.compile(r"^\s*str(?:\.w)?\s+\w+,\s*\[sp,\s*#-(\d+)\]!")
 DYNSP = re.compile(r"^\s*(sub|mov)(?:\.w)?\s+sp,\s*(?:sp,\s*)?r\d+")
-CALL = re.compile(r"^\s*(bl|b(?:\.w)?|b\w\w(?:\.w)?)\s+[0-9a-f]+ <([^+>]+)>")
+CALL = re.compile(r"^\s*(bl|b(?:\.[nw])?|b\w\w(?:\.[nw])?)\s+[0-9a-f]+ <([^+>]+)>")
+
+
+#: builtins GCC may expand inline, leaving a call-graph edge without a function node
+INLINE_BUILTINS = frozenset({"memset", "memcpy", "memmove", "__builtin_memset",
+                             "__builtin_memcpy", "__builtin_memmove"})
 
 
 def reg_bytes(regs: str) -> int:
@@ -346,10 +351,25 @@ def load_target(d: Path, tools: argparse.Namespace) -> Target:
         if f.frame is None and f.name in dis:
             fr, dyn, calls = dis[f.name]
             f.frame, f.dynamic, f.frame_src, f.calls = fr, dyn, "disasm", set(calls)
-    # an edge to a builtin (memset) that the compiler expanded inline has no node: drop it
+    problems = prune_call_edges(funcs)
+    return Target(name, compiled, linked, linked_cat, pulled, funcs, symbols,
+                  problems=problems)
+
+
+def prune_call_edges(funcs: dict[str, Func]) -> list[str]:
+    """Drop call-graph edges to builtins the compiler expanded inline (memset: no node);
+    return a problem for every other edge without a function node (an indirect call, gcc's
+    __indirect_call, a callee with no symbol or frame): dropping it silently would
+    under-count the stack (an audit finding: a call through a pointer to a 2 KiB frame was
+    reported as 408 B)."""
+    problems: list[str] = []
     for f in funcs.values():
+        for c in sorted(f.calls - set(funcs)):
+            if c.split(":")[-1] not in INLINE_BUILTINS:
+                problems.append(f"call graph edge {f.key} -> {c} has no function node "
+                                "(indirect call or unknown callee): stack not bounded")
         f.calls = {c for c in f.calls if c in funcs}
-    return Target(name, compiled, linked, linked_cat, pulled, funcs, symbols)
+    return problems
 
 
 def fmt_row(cols: list[str], widths: list[int]) -> str:

@@ -17,7 +17,12 @@
  * reloading every 1 ms, so dt is the nominal period; a board whose encoder interface
  * timestamps its samples should pass the measured interval instead (ph15 rejects dt
  * outside [dt_min, dt_max]). An overrun (step longer than one period) is counted through
- * SysTick's COUNTFLAG. The FPU is enabled in Reset_Handler before any floating-point
+ * SysTick's COUNTFLAG, but NOT reported to the controller: the sample after it is taken
+ * late and still labelled dt = 1 ms (SysTick's pending bit merges the missed wraps), so
+ * the velocity filter overestimates that cycle (an audit measured +48 % after a 3-period
+ * stall). A product should time its samples with a free-running counter (DWT CYCCNT or a
+ * second timer) and pass the measured dt, or treat any overrun as a fault; and a step
+ * longer than the period on every tick starves main() (SysTick tail-chains). The FPU is enabled in Reset_Handler before any floating-point
  * instruction; exception entry stacks the FP context lazily (FPCCR reset value), so the
  * ISR may use the FPU freely.
  */
@@ -60,6 +65,7 @@ static ph15_output g_out;
 static volatile uint32_t g_ticks;
 static volatile uint32_t g_overruns;
 static volatile uint32_t g_faults;
+static volatile uint32_t g_not_ok; /* steps that did not return PH15_OK */
 static volatile int32_t g_last_status;
 static volatile uint32_t g_max_busy; /* longest ISR, in SysTick counts (core clock cycles) */
 
@@ -74,6 +80,9 @@ void SysTick_Handler(void) {
     board_write_torques(g_out.tau); /* finite and limited in every status */
     if (st == PH15_FAULTED) {
         g_faults += 1u; /* out.fault says why; ph15_reset() is the explicit recovery */
+    }
+    if (st != PH15_OK) {
+        g_not_ok += 1u;
     }
     g_last_status = (int32_t)st;
     g_ticks += 1u;
@@ -114,6 +123,8 @@ static void finish(int ok) {
     put_str(ph15_status_name(g_last_status));
     put_str(" faults ");
     put_u32(g_faults);
+    put_str(" not_ok ");
+    put_u32(g_not_ok);
     put_str(" overruns ");
     put_u32(g_overruns);
     put_str(" max_isr_counts ");
@@ -162,7 +173,7 @@ int main(void) {
 #ifdef PH15_EXAMPLE_QEMU
         if (g_ticks >= PH15_EXAMPLE_TICKS) {
             SysTick_CTRL = 0u;
-            finish(g_last_status == PH15_OK && g_faults == 0u);
+            finish(g_last_status == PH15_OK && g_faults == 0u && g_not_ok == 0u);
         }
 #endif
     }

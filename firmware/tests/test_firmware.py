@@ -200,6 +200,57 @@ def test_float_step_stack_within_budget(proof):
     assert not any("rem_pio2" in f or f in ("sinf", "cosf") for f in chain), chain
 
 
+def test_call_edges_without_a_node_are_problems(proof):
+    """size_report.prune_call_edges: an edge to an inline-expanded builtin (memset) is
+    dropped quietly; an indirect call (gcc's __indirect_call node) or any callee without a
+    function node is a problem, so the budget check fails instead of under-counting the
+    stack; and the call scan follows 16-bit tail calls (b.n)."""
+    f = size_report.Func("ph15_step", "ph15_step", "ph15_step.o", "runtime")
+    f.calls = {"memset", "__indirect_call", "ghost", "ph15_step"}
+    problems = size_report.prune_call_edges({"ph15_step": f})
+    assert f.calls == {"ph15_step"}
+    assert len(problems) == 2 and any("__indirect_call" in p for p in problems)
+    assert any("ghost" in p for p in problems)
+    m = size_report.CALL.match("b.n\t8a40 <xflowf>")  # objdump text after the address
+    assert m is not None and m.group(2) == "xflowf"
+    proof.record("; ".join(problems))
+
+
+def test_timer_shift_allowance_comes_from_the_reference_only(proof):
+    """compare_qemu.shift_allowance (an audit finding): a timer flag that differs where the
+    double reference changes none (within one cycle) is a foreign mismatch with no
+    allowance, so a target that raised HANDS_ON and moved its torque cannot earn its own
+    error as tolerance; a genuine one-cycle shift of the reference's blend onset keeps an
+    allowance, sized from the reference's own per-cycle changes."""
+    import compare_qemu
+    import numpy as np
+
+    n = 40
+    blend = int(compare_qemu.binding.Flag.BLENDING)
+    hands = int(compare_qemu.binding.Flag.HANDS_ON)
+
+    def trace():
+        return {"flags": np.zeros(n, dtype=np.int64), "tau_comp": np.zeros((n, 3)),
+                "tau_ndob": np.zeros((n, 3)), "tau": np.zeros((n, 3))}
+
+    ref, got = trace(), trace()
+    ref["flags"][20:25] = blend  # the reference blends over cycles 20..24
+    ref["tau_comp"][20:25, 1] = np.linspace(0.001, 0.005, 5)
+    ref["tau_comp"][25:, 1] = 0.005  # the blend's target, held
+    got["flags"][21:26] = blend  # the target's blend starts one cycle later: a shift
+    got["tau_comp"][21:26, 1] = np.linspace(0.001, 0.005, 5)
+    got["tau_comp"][26:, 1] = 0.005
+    got["flags"][5] = hands  # a spurious timer flag far from any reference edge ...
+    got["tau_comp"][5, 1] = 0.1  # ... with a large torque change of the target's own
+    allowance, shifts, foreign = compare_qemu.shift_allowance(got, ref)
+    assert 5 in shifts and 5 in foreign and allowance[5] == 0.0
+    assert 20 in shifts and 20 not in foreign and 25 not in foreign
+    assert 0.0 < allowance[20] <= 0.002  # the reference's steps (0.001 each, + its onset)
+    assert allowance.max() < 0.1  # never the target's 0.1 N m
+    proof.record(f"spurious flag at 5: foreign, allowance 0; shift at 20/25: allowance "
+                 f"{allowance.max():.3g} N m from the reference")
+
+
 @needs_qemu
 def test_qemu_float_build_matches_host_double(proof):
     """The Cortex-M4F float build, run under qemu-system-arm (mps2-an386) on 2000 recorded
@@ -277,12 +328,14 @@ def test_baremetal_isr_example_runs(proof):
     )
     assert p.returncode == 0 and "BAREMETAL OK" in text, text
     m = re.search(
-        r"ticks (\d+) status (\S+) faults (\d+) overruns (\d+) max_isr_counts "
-        r"(\d+)",
+        r"ticks (\d+) status (\S+) faults (\d+) not_ok (\d+) overruns (\d+) "
+        r"max_isr_counts (\d+)",
         text,
     )
     assert m and int(m.group(1)) >= 200 and m.group(2) == "PH15_OK"
-    assert int(m.group(3)) == 0 and int(m.group(4)) == 0
+    # every step PH15_OK (not only the last: a rejected sample once passed), no fault, no
+    # overrun
+    assert int(m.group(3)) == 0 and int(m.group(4)) == 0 and int(m.group(5)) == 0
 
 
 @cache
