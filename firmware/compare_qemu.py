@@ -296,9 +296,11 @@ def main() -> int:
     ap.add_argument("--budgets", type=Path, default=None)
     args = ap.parse_args()
     limit = 1.0
+    stack_budget = None
     if args.budgets is not None:
-        limit = float(tomllib.loads(args.budgets.read_text()).get("qemu", {}).get(
-            "max_error_over_bound", 1.0))
+        budgets = tomllib.loads(args.budgets.read_text())
+        limit = float(budgets.get("qemu", {}).get("max_error_over_bound", 1.0))
+        stack_budget = budgets.get("m4f", {}).get("stack_step")
     c = compare(args.elf, args.npz, args.qemu, args.timeout)
     sys.stdout.write(summary(c) + "\n")
     problems = []
@@ -311,6 +313,10 @@ def main() -> int:
         problems.append(f"flags differ at cycles {c.flag_foreign[:10]}")
     if not c.determinism_ok:
         problems.append("the host double replay does not reproduce the recording")
+    if stack_budget is not None and not 0 < c.stack <= int(stack_budget):
+        # budgets.toml: stack_step is "also checked against the depth measured under QEMU"
+        problems.append(f"measured stack of ph15_step {c.stack} B is not within the "
+                        f"stack_step budget of {stack_budget} B")
     for p in problems:
         sys.stdout.write("QEMU COMPARISON FAILED: " + p + "\n")
     return 1 if problems else 0
