@@ -618,16 +618,18 @@ def _build(ctx: _Ctx, merged: Mapping[str, Any], name: str) -> tuple[Scenario, M
     return scenario, windows
 
 
+#: ph15_config_default's dt_min, dt_max [s]: a copy, so that loading scenario files needs no
+#: runtime library (an installed wheel loads them without one); sim/tests/test_claims.py
+#: compares it with the runtime's own defaults through the binding
+RUNTIME_DT_BOUNDS: Final[tuple[float, float]] = (0.5e-3, 1.5e-3)
+
+
 def _runtime_dt_bounds(s: Scenario) -> tuple[float, float]:
     """(dt_min, dt_max) [s] the runtime accepts: the scenario's overrides, else the
-    runtime's own defaults (ph15_config_default through the binding; a missing or stale
-    runtime library raises the binding's LibraryNotFoundError, which says how to build it:
-    nothing can run without it, and a check skipped in silence would hide the problem)."""
-    from ph15rt import binding
-
-    cfg = binding.Controller.config_default()
+    runtime's defaults (RUNTIME_DT_BOUNDS)."""
     ov = dict(s.controller.overrides)
-    return float(ov.get("dt_min", cfg.dt_min)), float(ov.get("dt_max", cfg.dt_max))
+    return (float(ov.get("dt_min", RUNTIME_DT_BOUNDS[0])),
+            float(ov.get("dt_max", RUNTIME_DT_BOUNDS[1])))
 
 
 def _check(ctx: _Ctx, s: Scenario, w: MetricWindows) -> None:

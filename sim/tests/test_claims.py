@@ -223,10 +223,11 @@ def test_figures_are_byte_stable(tmp_path, proof):
 
 
 def test_runtime_defaults_the_predictions_assume(proof):
-    """sim.claims and sim.metrics fill in the runtime's defaults where a scenario does not
-    override them (observer Mhat and Y, velocity-filter cutoff, circle of eq. 12, torque-rate
-    limit); they are copies of ph15_config_default, so they must equal what the runtime's
-    own ph15_config_default returns (through the binding), or the predictions go stale."""
+    """sim.claims, sim.metrics and sim.config fill in the runtime's defaults where a scenario
+    does not override them (observer Mhat and Y, velocity-filter cutoff, circle of eq. 12,
+    torque-rate limit, the accepted dt interval); they are copies of ph15_config_default,
+    so they must equal what the runtime's own ph15_config_default returns (through the
+    binding), or the predictions and checks go stale."""
     from ph15rt import binding
     from sim import metrics
 
@@ -237,6 +238,7 @@ def test_runtime_defaults_the_predictions_assume(proof):
     assert (float(cfg.circle_radius), float(cfg.circle_period)) == claims._DEFAULT_CIRCLE
     no_override = Scenario(name="defaults", duration=1.0)
     assert np.array_equal(metrics.dtau_limits(no_override), np.array(cfg.dtau_max, dtype=float))
+    assert config.RUNTIME_DT_BOUNDS == (float(cfg.dt_min), float(cfg.dt_max))
     proof.record(f"Mhat {claims._DEFAULT_MHAT}, Y {claims._DEFAULT_Y}, cutoff "
                  f"{claims._DEFAULT_QD_CUTOFF} Hz, circle {claims._DEFAULT_CIRCLE}, dtau_max "
                  f"{metrics.dtau_limits(no_override)} N m/s = ph15_config_default")
