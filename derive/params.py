@@ -320,7 +320,14 @@ def _waiver_hint(kind: str) -> str:
 
 
 def _triangle_ok(tensor: np.ndarray) -> bool:
-    lam = np.linalg.eigvalsh(0.5 * (tensor + tensor.T))
+    # on the tensor scaled by its largest entry, as check_inertia_tensor: the inequality is
+    # scale-free, and 0.5 (I + I^T) of entries near the float maximum overflowed and made
+    # eigvalsh raise LinAlgError (fuzz finding P6, via a triangle waiver's staleness check)
+    norm = float(np.max(np.abs(tensor)))
+    if not math.isfinite(norm) or norm == 0.0:
+        return norm == 0.0
+    s = tensor / norm
+    lam = np.linalg.eigvalsh(0.5 * (s + s.T))
     return float(lam[2] - lam[0] - lam[1]) <= TRIANGLE_RTOL * float(np.sum(lam))
 
 

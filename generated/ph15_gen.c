@@ -10,7 +10,7 @@
  *   derive/mechanism.py  8b98058697ec7828
  *   derive/model_code.py  7294158537e2b390
  *   derive/model_sympy.py  1cccec171d6fa845
- *   derive/params.py  81c57eba3fcf546f
+ *   derive/params.py  67a4d6fa4635f605
  *   derive/trigf.py  d3fa489f2a0e915f
  *   params/phantom_premium_1_5a.toml  1544530ff5ed46ee
  *

@@ -887,6 +887,20 @@ def test_huge_finite_tensor_in_a_file_gives_finite_p_or_an_error(tmp_path: Path)
     assert np.all(np.isfinite(p)), "accepted, but the parameter vector is not finite"
 
 
+def test_triangle_check_of_a_huge_tensor_is_no_crash() -> None:
+    """Fuzz finding P6: the staleness check of a triangle waiver (_triangle_ok) formed
+    0.5 (I + I^T) unscaled; with entries near the float maximum that overflowed and numpy's
+    eigvalsh raised LinAlgError out of load_robot. It now works on the scaled tensor and
+    gives the same answer as before for ordinary tensors (the inequality is scale-free)."""
+    big = 1.7e308
+    assert dp._triangle_ok(np.diag([big, big, big]))  # equal moments: satisfied
+    assert not dp._triangle_ok(np.diag([big, 1.0, 1.0]))  # one moment >> the others
+    assert dp._triangle_ok(np.zeros((3, 3)))
+    normal = np.diag([1.109e-3, 1.2e-3, 5.91e-5])
+    lam = np.linalg.eigvalsh(normal)
+    assert dp._triangle_ok(normal) == bool(lam[2] - lam[0] - lam[1] <= dp.TRIANGLE_RTOL * lam.sum())
+
+
 def test_huge_finite_tensor_is_an_error_not_a_crash() -> None:
     """Fuzz finding P5: a finite principal moment near the float maximum (1.7e308) made
     0.5 (I + I^T) overflow to Inf, and numpy's eigvalsh raised LinAlgError ('Eigenvalues did
