@@ -15,8 +15,13 @@ MEMORY
 
 ENTRY(Reset_Handler)
 
-/* main stack (MSP) at the top of RAM; the ISR runs on it as well */
+/* main stack (MSP) at the top of RAM; the ISR runs on it as well. _stack_reserve: the RAM
+ * kept free for it below _estack, above .bss: 2 KiB covers the worst stack of the SysTick
+ * ISR (M4F 512 B, budgets.toml; M7 double about 1.4 KiB with newlib's cos) with margin.
+ * The ASSERT at the end makes a RAM too small for .data + .bss + the reserve a link
+ * error instead of a stack silently growing into .bss. */
 _estack = ORIGIN(RAM) + LENGTH(RAM);
+_stack_reserve = 0x800;
 
 SECTIONS
 {
@@ -55,3 +60,6 @@ SECTIONS
 
   /DISCARD/ : { *(.note.GNU-stack) *(.gnu_debuglink) }
 }
+
+ASSERT(_ebss + _stack_reserve <= _estack,
+       "cortexm.ld: RAM too small for .data + .bss + the 2 KiB stack reserve")

@@ -200,6 +200,32 @@ def test_float_step_stack_within_budget(proof):
     assert not any("rem_pio2" in f or f in ("sinf", "cosf") for f in chain), chain
 
 
+def test_linker_script_refuses_a_ram_too_small(proof, tmp_path):
+    """examples/cortexm.ld asserts that .data + .bss + the 2 KiB stack reserve fit in RAM:
+    the footprint image links with the MPS2 map, and the same objects with RAM cut to
+    6 KiB (.bss of the M4F image is 4.4 KiB) fail to link with the script's message
+    instead of giving an image whose stack grows into .bss."""
+    built()
+    script = (FW / "examples" / "cortexm.ld").read_text()
+    assert "LENGTH = 4M\n}" in script
+    small = tmp_path / "small.ld"
+    small.write_text(script.replace("LENGTH = 4M\n}", "LENGTH = 6K\n}"))
+    m4f = ("-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard")
+    objs = [str(OUT / "m4f" / "app" / "baremetal_isr.o"), str(OUT / "m4f" / "libph15.a")]
+
+    def link(ld: Path) -> subprocess.CompletedProcess:
+        return subprocess.run(
+            ["arm-none-eabi-gcc", *m4f, "-nostartfiles", "-Wl,--gc-sections", f"-Wl,-T,{ld}",
+             *objs, "-lm", "-lc", "-lgcc", "-o", str(tmp_path / "img.elf")],
+            capture_output=True, text=True, timeout=120, check=False)
+
+    ok = link(FW / "examples" / "cortexm.ld")
+    assert ok.returncode == 0, ok.stderr
+    bad = link(small)
+    assert bad.returncode != 0 and "RAM too small" in bad.stderr, bad.stderr
+    proof.record("4 MiB RAM links; 6 KiB: " + bad.stderr.strip().splitlines()[-1][:120])
+
+
 def test_call_edges_without_a_node_are_problems(proof):
     """size_report.prune_call_edges: an edge to an inline-expanded builtin (memset) is
     dropped quietly; an indirect call (gcc's __indirect_call node) or any callee without a
