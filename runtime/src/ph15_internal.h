@@ -154,6 +154,12 @@ void ph15_limit_torque(const ph15_params *p, const ph15_real tau_prev[3], ph15_r
                        const ph15_real tau_lim[3], ph15_real tau[3], uint32_t *flags);
 /* the motor thermal model over dt with the torque s->tau_prev, then s->tau_lim */
 void ph15_thermal_update(const ph15_params *p, ph15_state *s, ph15_real dt, uint32_t *flags);
+/* 1 when rise [K] above ambient is a temperature the thermal model can hold */
+int ph15_thermal_rise_plausible(const ph15_config *cfg, ph15_real rise);
+/* s's thermal rises carried into cfg (ph15_reset, ph15_update apply): Tw, Th (may alias
+ * s->T_w, s->T_h) receive them above cfg's ambient */
+void ph15_thermal_carry(const ph15_config *cfg, const ph15_state *s, ph15_real Tw[3],
+                        ph15_real Th[3]);
 #define PH15_THERMAL_MAGIC 0x54484552u /* "THER" */
 
 /** Check one input sample; returns PH15_CAUSE_NONE when it may be used. */

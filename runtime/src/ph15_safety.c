@@ -250,6 +250,43 @@ void ph15_thermal_update(const ph15_params *p, ph15_state *s, ph15_real dt, uint
     *flags |= hot > PH15_R(0.0) ? PH15_FLAG_THERMAL : 0u;
 }
 
+/* A temperature rise above ambient [K] the thermal model can hold: finite, >= 0 and at most
+ * ten times the winding's allowed rise (far beyond any motor that still works). The rule
+ * of a kept state (ph15_thermal_carry) and of a value seeded with ph15_thermal_set. */
+int ph15_thermal_rise_plausible(const ph15_config *cfg, ph15_real rise) {
+    return rise >= PH15_R(0.0) &&
+           rise <= PH15_R(10.0) * (cfg->thermal_max_c - cfg->thermal_ambient_c);
+}
+
+/* The state's rises are above the ambient they were taken at (T_ambient_ref): shifted to
+ * cfg's ambient so the absolute temperatures stay (a new thermal_ambient_c does not cool
+ * the motors); a rise the shift takes below 0 is the new ambient. A joint whose stored
+ * values (or the reference) are not plausible gets the hottest state the foldback's
+ * invariant allows: the winding at the limit, the housing at its equilibrium for it; the
+ * foldback then starts at tau_cont and the model cools from there. */
+void ph15_thermal_carry(const ph15_config *cfg, const ph15_state *s, ph15_real Tw[3],
+                        ph15_real Th[3]) {
+    const ph15_real shift = s->T_ambient_ref - cfg->thermal_ambient_c;
+    const ph15_real lim = cfg->thermal_max_c - cfg->thermal_ambient_c;
+    int i;
+    for (i = 0; i < 3; ++i) {
+        const ph15_real w = s->T_w[i], h = s->T_h[i];
+        if (ph15_finite(shift) && ph15_thermal_rise_plausible(cfg, w) &&
+            ph15_thermal_rise_plausible(cfg, h)) {
+            Tw[i] = ph15_max(w + shift, PH15_R(0.0)); /* finite: no NaN to clamp */
+            Th[i] = ph15_max(h + shift, PH15_R(0.0));
+        } else {
+            Tw[i] = lim;
+            Th[i] = lim * cfg->thermal_r_ha / (cfg->thermal_r_wh + cfg->thermal_r_ha);
+        }
+        if (!ph15_thermal_rise_plausible(cfg, Tw[i]) ||
+            !ph15_thermal_rise_plausible(cfg, Th[i])) { /* shifted beyond the model's range */
+            Tw[i] = lim;
+            Th[i] = lim * cfg->thermal_r_ha / (cfg->thermal_r_wh + cfg->thermal_r_ha);
+        }
+    }
+}
+
 void ph15_limit_torque(const ph15_params *p, const ph15_real tau_prev[3], ph15_real dt,
                        const ph15_real tau_lim[3], ph15_real tau[3], uint32_t *flags) {
     const ph15_config *cfg = &p->cfg;

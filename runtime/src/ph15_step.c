@@ -374,14 +374,6 @@ ph15_status ph15_step(ph15_controller *c, const ph15_input *in, ph15_output *out
     return step_impl(&c->params, &c->state, in, out);
 }
 
-/* A temperature rise above ambient [K] the thermal model can hold: finite, >= 0 and at most
- * ten times the winding's allowed rise (far beyond any motor that still works). The rule
- * of both a kept state at ph15_reset and a value seeded with ph15_thermal_set. */
-static int thermal_rise_plausible(const ph15_config *cfg, ph15_real rise) {
-    return rise >= PH15_R(0.0) &&
-           rise <= PH15_R(10.0) * (cfg->thermal_max_c - cfg->thermal_ambient_c);
-}
-
 ph15_status ph15_reset_pure(const ph15_params *params, const ph15_real q[3],
                             uint32_t sample_id, ph15_state *s) {
     const ph15_config *cfg;
@@ -406,32 +398,15 @@ ph15_status ph15_reset_pure(const ph15_params *params, const ph15_real q[3],
             return PH15_ERR_ARG;
         }
     }
-    {
-        /* the motors do not cool because the controller restarts: a state that held a
-         * thermal model keeps it. A value that is not a plausible rise is replaced by the
-         * hottest state the foldback's invariant allows (ph15_safety.c): the winding at
-         * the limit, the housing at its equilibrium for it; the foldback then starts at
-         * tau_cont and the model cools from there */
-        const int keep = s->thermal_magic == PH15_THERMAL_MAGIC;
-        const ph15_real lim = cfg->thermal_max_c - cfg->thermal_ambient_c;
-        const ph15_real lim_h = lim * cfg->thermal_r_ha / (cfg->thermal_r_wh + cfg->thermal_r_ha);
-        /* the kept rises are above the ambient they were taken at: with another ambient
-         * (ph15_init with a new set) they are shifted so the absolute temperatures stay */
-        const ph15_real shift = keep ? s->T_ambient_ref - cfg->thermal_ambient_c : PH15_R(0.0);
+    /* the motors do not cool because the controller restarts: a state that held a thermal
+     * model keeps it (ph15_thermal_carry: shifted to this config's ambient, a corrupt
+     * value replaced by the hottest state the foldback allows) */
+    if (s->thermal_magic == PH15_THERMAL_MAGIC) {
+        ph15_thermal_carry(cfg, s, Tw, Th);
+    } else {
         for (i = 0; i < 3; ++i) {
-            Tw[i] = keep ? s->T_w[i] : PH15_R(0.0);
-            Th[i] = keep ? s->T_h[i] : PH15_R(0.0);
-            if (ph15_finite(shift) && thermal_rise_plausible(cfg, Tw[i]) &&
-                thermal_rise_plausible(cfg, Th[i])) {
-                Tw[i] = ph15_max(Tw[i] + shift, PH15_R(0.0)); /* finite: no NaN to clamp */
-                Th[i] = ph15_max(Th[i] + shift, PH15_R(0.0));
-            } else {
-                Tw[i] = PH15_R(-1.0); /* not a plausible state: replaced below */
-            }
-            if (!thermal_rise_plausible(cfg, Tw[i]) || !thermal_rise_plausible(cfg, Th[i])) {
-                Tw[i] = lim;
-                Th[i] = lim_h;
-            }
+            Tw[i] = PH15_R(0.0);
+            Th[i] = PH15_R(0.0);
         }
     }
     memset(s, 0, sizeof(*s));
@@ -508,8 +483,8 @@ ph15_status ph15_thermal_set_pure(const ph15_params *params, ph15_state *s,
     cfg = &params->cfg;
     for (i = 0; i < 3; ++i) {
         /* never clamped: a value outside the model's range is the host's error */
-        if (!thermal_rise_plausible(cfg, T_winding_c[i] - cfg->thermal_ambient_c) ||
-            !thermal_rise_plausible(cfg, T_housing_c[i] - cfg->thermal_ambient_c)) {
+        if (!ph15_thermal_rise_plausible(cfg, T_winding_c[i] - cfg->thermal_ambient_c) ||
+            !ph15_thermal_rise_plausible(cfg, T_housing_c[i] - cfg->thermal_ambient_c)) {
             return PH15_ERR_ARG;
         }
     }

@@ -146,17 +146,7 @@ static void rederive_state(const ph15_params *params, ph15_state *s, const ph15_
      * thermal_ambient_c shifts them, so the absolute temperatures are kept (the motors did
      * not cool: ph15_update.h); a rise the shift takes below 0 is the new ambient */
     if (s->thermal_magic == PH15_THERMAL_MAGIC) {
-        const ph15_real shift = s->T_ambient_ref - cfg->thermal_ambient_c;
-        const ph15_real lim = cfg->thermal_max_c - cfg->thermal_ambient_c;
-        for (i = 0; i < 3; ++i) {
-            /* a non-finite reference or rise (a corrupted state) is not clamped to a cold
-             * motor: the hottest state the foldback allows, as ph15_reset takes it */
-            const ph15_real w = s->T_w[i] + shift, h = s->T_h[i] + shift;
-            const int ok = ph15_finite(w) && ph15_finite(h);
-            s->T_w[i] = ok ? ph15_max(w, PH15_R(0.0)) : lim;
-            s->T_h[i] = ok ? ph15_max(h, PH15_R(0.0))
-                           : lim * cfg->thermal_r_ha / (cfg->thermal_r_wh + cfg->thermal_r_ha);
-        }
+        ph15_thermal_carry(cfg, s, s->T_w, s->T_h); /* the rule ph15_reset applies */
         s->T_ambient_ref = cfg->thermal_ambient_c;
     }
     /* ndob_mode is the mode at reset: a set that changes it requests the new mode (the

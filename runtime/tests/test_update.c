@@ -545,6 +545,16 @@ static void test_version_wrap(void **unused) {
  * winding at 95 degC, below a published thermal_warn_c of 96 degC, gets its full tau_max
  * again from the next cycle, and back to the default set (warn 90) the same temperature
  * folds the limit back again. */
+/* One cycle of g_sim at rest at the pose of the reset (t_pose()), sample id `id`. */
+static ph15_status step_at_rest(uint32_t id) {
+    memset(&g_sim.in, 0, sizeof(g_sim.in));
+    g_sim.in.sample_id = id;
+    g_sim.in.device_ok = 1;
+    g_sim.in.dt = T_DT;
+    ph15_copy3(t_pose(), g_sim.in.q);
+    return ph15_step(&g_sim.c, &g_sim.in, &g_sim.out);
+}
+
 static void test_thermal_state_kept_new_parameters_used(void **unused) {
     ph15_config cfg;
     ph15_config_error err;
@@ -569,13 +579,7 @@ static void test_thermal_state_kept_new_parameters_used(void **unused) {
         assert_true(g_c.state.T_w[i] == T - cfg.thermal_ambient_c); /* kept bit for bit */
     }
     g_sim.c = g_c;
-    /* one cycle at rest from the pose of the reset */
-    memset(&g_sim.in, 0, sizeof(g_sim.in));
-    g_sim.in.sample_id = 101u;
-    g_sim.in.device_ok = 1;
-    g_sim.in.dt = T_DT;
-    ph15_copy3(t_pose(), g_sim.in.q);
-    assert_int_equal(ph15_step(&g_sim.c, &g_sim.in, &g_sim.out), PH15_OK);
+    assert_int_equal(step_at_rest(101u), PH15_OK);
     for (i = 0; i < 3; ++i) {
         assert_true(g_sim.out.tau_limit[i] == cfg.tau_max[i]); /* below the new warning */
     }
@@ -628,17 +632,7 @@ static void test_thermal_ambient_change_keeps_temperatures(void **unused) {
             assert_true(fabs(Th - 60.0) <= 8.0 * T_EPS * 60.0);
         }
         g_sim.c = g_c;
-        memset(&g_sim.in, 0, sizeof(g_sim.in));
-        g_sim.in.sample_id = 101u;
-        g_sim.in.device_ok = 1;
-        g_sim.in.dt = T_DT;
-        ph15_copy3(t_pose(), g_sim.in.q);
-        if (way == 1) { /* after a reset the state is ready; after an apply it was already */
-            assert_int_equal(ph15_step(&g_sim.c, &g_sim.in, &g_sim.out), PH15_OK);
-        } else {
-            assert_int_equal(ph15_reset(&g_sim.c, t_pose(), 100u), PH15_OK);
-            assert_int_equal(ph15_step(&g_sim.c, &g_sim.in, &g_sim.out), PH15_OK);
-        }
+        assert_int_equal(step_at_rest(101u), PH15_OK);
         for (i = 0; i < 3; ++i) {
             /* 98 degC: 80 % of the way from 90 to 100 degC, as before the change (the
              * winding cooled by at most one cycle) */
