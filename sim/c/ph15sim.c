@@ -70,13 +70,16 @@ static double normal(ph15sim_plant *s) {
 
 /* --- model pieces ----------------------------------------------------------------- */
 
-static void tip_force(const ph15sim_force *f, double t, const double x[3], const double xd[3],
-                      double F[3]) {
+/* The force at time t. Whether it acts is decided at t_window, not at t: an integration
+ * piece passes one time for all its stages (ph15sim_plant_advance splits the interval at
+ * t_on and t_off), so no stage sees the other side of a switching edge. */
+static void tip_force(const ph15sim_force *f, double t, double t_window, const double x[3],
+                      const double xd[3], double F[3]) {
     int i;
     F[0] = 0.0;
     F[1] = 0.0;
     F[2] = 0.0;
-    if (f->kind == PH15SIM_FORCE_NONE || t < f->t_on || t >= f->t_off) {
+    if (f->kind == PH15SIM_FORCE_NONE || t_window < f->t_on || t_window >= f->t_off) {
         return;
     }
     if (f->kind == PH15SIM_FORCE_SINUSOID) {
@@ -143,9 +146,10 @@ static int solve_spd3(const double M[9], const double b[3], double a[3]) {
     return 1;
 }
 
-/* ydot = f(t, y) with the torque held at tau. Non-physical M gives NaN (caught later). */
-static void deriv(ph15sim_plant *s, double t, const double tau[3], const double y[6],
-                  double ydot[6]) {
+/* ydot = f(t, y) with the torque held at tau; the external force's on/off window is read at
+ * t_window (tip_force). Non-physical M gives NaN (caught later). */
+static void deriv(ph15sim_plant *s, double t, double t_window, const double tau[3],
+                  const double y[6], double ydot[6]) {
     const ph15sim_plant_config *c = &s->cfg;
     const double *q = y;
     const double *qd = y + 3;
@@ -158,7 +162,7 @@ static void deriv(ph15sim_plant *s, double t, const double tau[3], const double 
         for (i = 0; i < 3; ++i) {
             xd[i] = J[3 * i] * qd[0] + J[3 * i + 1] * qd[1] + J[3 * i + 2] * qd[2];
         }
-        tip_force(&c->force, t, x, xd, F);
+        tip_force(&c->force, t, t_window, x, xd, F);
         for (i = 0; i < 3; ++i) {
             rhs[i] = tau[i] + (J[i] * F[0] + J[3 + i] * F[1] + J[6 + i] * F[2]);
         }
@@ -205,26 +209,27 @@ static void deriv(ph15sim_plant *s, double t, const double tau[3], const double 
 
 /* --- integrators ------------------------------------------------------------------ */
 
-static int rk4(ph15sim_plant *s, double t0, double dt, const double tau[3], double y[6]) {
+static int rk4(ph15sim_plant *s, double t0, double dt, double t_window, const double tau[3],
+               double y[6]) {
     const int n = s->cfg.substeps;
     const double h = dt / (double)n;
     double k1[6], k2[6], k3[6], k4[6], yt[6];
     int step, i;
     for (step = 0; step < n; ++step) {
         const double t = t0 + (double)step * h;
-        deriv(s, t, tau, y, k1);
+        deriv(s, t, t_window, tau, y, k1);
         for (i = 0; i < 6; ++i) {
             yt[i] = y[i] + 0.5 * h * k1[i];
         }
-        deriv(s, t + 0.5 * h, tau, yt, k2);
+        deriv(s, t + 0.5 * h, t_window, tau, yt, k2);
         for (i = 0; i < 6; ++i) {
             yt[i] = y[i] + 0.5 * h * k2[i];
         }
-        deriv(s, t + 0.5 * h, tau, yt, k3);
+        deriv(s, t + 0.5 * h, t_window, tau, yt, k3);
         for (i = 0; i < 6; ++i) {
             yt[i] = y[i] + h * k3[i];
         }
-        deriv(s, t + h, tau, yt, k4);
+        deriv(s, t + h, t_window, tau, yt, k4);
         for (i = 0; i < 6; ++i) {
             y[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
@@ -236,7 +241,8 @@ static int rk4(ph15sim_plant *s, double t0, double dt, const double tau[3], doub
 /* Dormand & Prince (1980) RK5(4)7M, as in Hairer, Norsett & Wanner, Solving ODEs I, with
  * the PI step-size control of Hairer's DOPRI5 (beta = 0.04). The last stage is the first
  * stage of the next step (FSAL); each advance starts afresh because tau may jump there. */
-static int dopri5(ph15sim_plant *s, double t0, double dt, const double tau[3], double y[6]) {
+static int dopri5(ph15sim_plant *s, double t0, double dt, double t_window, const double tau[3],
+                  double y[6]) {
     static const double c2 = 1.0 / 5.0, c3 = 3.0 / 10.0, c4 = 4.0 / 5.0, c5 = 8.0 / 9.0;
     static const double a21 = 1.0 / 5.0;
     static const double a31 = 3.0 / 40.0, a32 = 9.0 / 40.0;
@@ -264,7 +270,7 @@ static int dopri5(ph15sim_plant *s, double t0, double dt, const double tau[3], d
     if (h > dt) {
         h = dt;
     }
-    deriv(s, t, tau, y, k1);
+    deriv(s, t, t_window, tau, y, k1);
     while (t < t_end) {
         double err = 0.0, fac11, fac, hnew;
         int last = 0;
@@ -283,29 +289,29 @@ static int dopri5(ph15sim_plant *s, double t0, double dt, const double tau[3], d
         for (i = 0; i < 6; ++i) {
             yt[i] = y[i] + h_try * a21 * k1[i];
         }
-        deriv(s, t + c2 * h_try, tau, yt, k2);
+        deriv(s, t + c2 * h_try, t_window, tau, yt, k2);
         for (i = 0; i < 6; ++i) {
             yt[i] = y[i] + h_try * (a31 * k1[i] + a32 * k2[i]);
         }
-        deriv(s, t + c3 * h_try, tau, yt, k3);
+        deriv(s, t + c3 * h_try, t_window, tau, yt, k3);
         for (i = 0; i < 6; ++i) {
             yt[i] = y[i] + h_try * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
         }
-        deriv(s, t + c4 * h_try, tau, yt, k4);
+        deriv(s, t + c4 * h_try, t_window, tau, yt, k4);
         for (i = 0; i < 6; ++i) {
             yt[i] = y[i] + h_try * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
         }
-        deriv(s, t + c5 * h_try, tau, yt, k5);
+        deriv(s, t + c5 * h_try, t_window, tau, yt, k5);
         for (i = 0; i < 6; ++i) {
             yt[i] = y[i] + h_try * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] +
                                     a65 * k5[i]);
         }
-        deriv(s, last ? t_end : t + h_try, tau, yt, k6);
+        deriv(s, last ? t_end : t + h_try, t_window, tau, yt, k6);
         for (i = 0; i < 6; ++i) {
             y1[i] = y[i] + h_try * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] +
                                     a76 * k6[i]);
         }
-        deriv(s, last ? t_end : t + h_try, tau, y1, k7);
+        deriv(s, last ? t_end : t + h_try, t_window, tau, y1, k7);
         for (i = 0; i < 6; ++i) {
             const double ei = h_try * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] +
                                        e6 * k6[i] + e7 * k7[i]);
@@ -548,7 +554,7 @@ int ph15sim_plant_force(const ph15sim_plant *s, double t, double f[3]) {
     if (rc != PH15SIM_OK) {
         return rc;
     }
-    tip_force(&s->cfg.force, t, x, xd, f);
+    tip_force(&s->cfg.force, t, t, x, xd, f);
     return PH15SIM_OK;
 }
 
@@ -577,13 +583,40 @@ int ph15sim_plant_deriv(ph15sim_plant *s, double t, const double tau[3], const d
     if (!plant_ok(s)) {
         return PH15SIM_ERR_STATE;
     }
-    deriv(s, t, tau, y, ydot);
+    deriv(s, t, t, tau, y, ydot);
     return finite_n(ydot, 6) ? PH15SIM_OK : PH15SIM_ERR_NONFINITE;
 }
 
+/* The force's switching edges t_on, t_off strictly inside (t0, t0 + dt), ascending, into
+ * cut; returns their number (0..2). An edge within 1e-9 dt of an end is that end (the
+ * tick grid k dt meets a t_on written as a decimal only to rounding): no sliver piece. */
+static int switching_edges(const ph15sim_force *f, double t0, double dt, double cut[2]) {
+    const double eps = 1e-9 * dt;
+    const double edges[2] = {f->t_on, f->t_off};
+    int n = 0, i;
+    if (f->kind == PH15SIM_FORCE_NONE) {
+        return 0;
+    }
+    for (i = 0; i < 2; ++i) {
+        if (edges[i] > t0 + eps && edges[i] < t0 + dt - eps) {
+            cut[n++] = edges[i];
+        }
+    }
+    if (n == 2 && cut[1] < cut[0]) {
+        const double tmp = cut[0];
+        cut[0] = cut[1];
+        cut[1] = tmp;
+    }
+    return n;
+}
+
+/* One sampling interval with tau held. A force switched on or off inside it is integrated
+ * piecewise, each piece with the force's side of the edge (a single integration over the
+ * jump would let some stages see the force on and others off: an O(h) error in the
+ * impulse, and a force that seemed to end early when the last stage lies past t_off). */
 int ph15sim_plant_advance(ph15sim_plant *s, double t0, double dt, const double tau[3]) {
-    double y[6];
-    int rc;
+    double y[6], cut[2];
+    int rc, n_cut, piece;
     if (s == NULL || tau == NULL) {
         return PH15SIM_ERR_NULL;
     }
@@ -595,13 +628,20 @@ int ph15sim_plant_advance(ph15sim_plant *s, double t0, double dt, const double t
     }
     memcpy(y, s->q, sizeof(s->q));
     memcpy(y + 3, s->qd, sizeof(s->qd));
-    if (s->cfg.integrator == PH15SIM_DOPRI5) {
-        rc = dopri5(s, t0, dt, tau, y);
-    } else {
-        rc = rk4(s, t0, dt, tau, y);
-    }
-    if (rc != PH15SIM_OK) {
-        return rc;
+    n_cut = switching_edges(&s->cfg.force, t0, dt, cut);
+    for (piece = 0; piece <= n_cut; ++piece) {
+        const double a = piece == 0 ? t0 : cut[piece - 1];
+        const double b = piece == n_cut ? t0 + dt : cut[piece];
+        const double h = n_cut == 0 ? dt : b - a; /* uncut: exactly dt, as the caller gave it */
+        const double t_window = a + 0.5 * h; /* inside the piece: one side of every edge */
+        if (s->cfg.integrator == PH15SIM_DOPRI5) {
+            rc = dopri5(s, a, h, t_window, tau, y);
+        } else {
+            rc = rk4(s, a, h, t_window, tau, y);
+        }
+        if (rc != PH15SIM_OK) {
+            return rc;
+        }
     }
     memcpy(s->q, y, sizeof(s->q));
     memcpy(s->qd, y + 3, sizeof(s->qd));
@@ -771,7 +811,7 @@ int ph15sim_run(const ph15sim_plant_config *pc, const ph15_config *cc,
             return PH15SIM_ERR_CONTROLLER;
         }
         (void)ph15sim_plant_tip(&plant, x, xd);
-        tip_force(&plant.cfg.force, t, x, xd, f);
+        tip_force(&plant.cfg.force, t, t, x, xd, f);
         log_row(log, k - 1, t, &plant, q_meas, x, xd, f, (int32_t)st, &out);
         info->ticks_done = k;
         if (k < n_ticks) {

@@ -405,6 +405,52 @@ def test_external_forces(proof):
     assert np.all(pl.force(0.5) == 0.0) and np.all(pl.force(3.0) == 0.0)
 
 
+def test_force_switched_inside_an_interval_is_integrated_piecewise(proof):
+    """A force switched on or off inside one sampling interval: the advance integrates the
+    piece before and after the edge separately, each with its side of the edge, so it is
+    bit-identical to the host splitting the interval at the edge itself. Times are binary
+    fractions so both splits are exact. Before, every stage read the window at its own time:
+    a stage at t >= t_off saw the force gone early."""
+    h = 2.0**-10  # one interval [s]
+    t0 = 1.0
+    hand = Force(kind=ForceKind.HAND, hand_from=(0.02, -0.01, 0.0), hand_to=(0.02, -0.01, 0.0),
+                 t_on=t0 + h / 4, t_off=t0 + 3 * h / 4, t_move_end=t0, hand_k=100.0,
+                 hand_d=2.0)
+    tau = (0.01, -0.02, 0.015)
+    state = ((0.05, 0.3, -0.2), (0.1, -0.2, 0.3))
+    for integrator in ("rk4", "dopri5"):
+        sc = Scenario(name="edge", duration=1.0, force=hand,
+                      plant=PlantSpec(integrator=integrator))
+
+        def fresh(sc: Scenario = sc) -> engine.Plant:
+            pl = engine.Plant(sc)
+            pl.set_state(*state)
+            return pl
+
+        one = fresh()
+        one.advance(t0, h, tau)  # both edges inside
+        split = fresh()
+        for a, b in ((t0, t0 + h / 4), (t0 + h / 4, t0 + 3 * h / 4), (t0 + 3 * h / 4, t0 + h)):
+            split.advance(a, b - a, tau)  # no edge strictly inside any piece
+        assert np.array_equal(one.q, split.q) and np.array_equal(one.qd, split.qd), integrator
+        # an edge at the interval's end: every stage of [t_off - h, t_off] sees the force on,
+        # exactly as with a force that never switches off
+        late = replace(hand, t_on=0.0, t_off=t0 + h)
+        never = replace(hand, t_on=0.0, t_off=float("inf"))
+        ends = []
+        for f in (late, never):
+            pl = engine.Plant(replace(sc, force=f))
+            pl.set_state(*state)
+            f_end = pl.force(t0 + h - 2.0**-30)
+            pl.advance(t0, h, tau)
+            ends.append((pl.q, pl.qd))
+        assert np.array_equal(ends[0][0], ends[1][0]) and np.array_equal(ends[0][1], ends[1][1])
+        assert np.linalg.norm(f_end) > 0.1  # the case is not vacuous: the force acts there
+    proof.record(f"edges inside one interval: RK4 and DOPRI5 bit-identical to the host's own "
+                 f"split; an edge at the end: identical to a force that stays on "
+                 f"(|F| = {np.linalg.norm(f_end):.3f} N just before it)")
+
+
 def test_event_ticks_and_payload_step(proof):
     """Events act at the first tick at or after their time: the 23 g added at 5.5 s of
     Condition 2 (b) is on the plant from the tick at 5.5 s exactly."""
