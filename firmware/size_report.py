@@ -44,6 +44,9 @@ ROOT = Path(__file__).resolve().parents[1]
 HEADER = ROOT / "runtime" / "include" / "ph15" / "ph15.h"
 IMAGE = "baremetal_isr"
 ISR = "SysTick_Handler"
+RESET = "Reset_Handler"
+MAIN = "main"
+RESERVE_SYMBOL = "_stack_reserve"
 #: Armv7-M exception entry with an FP context (B1.5.7): 8 basic + 18 FP words + 1 align
 EXC_FRAME_FP = 4 * (8 + 18 + 1)
 
@@ -275,6 +278,7 @@ class Target:
     pulled: list[tuple[str, str, str]]
     funcs: dict[str, Func]
     symbols: set[str]
+    stack_reserve: int | None = None  # cortexm.ld's _stack_reserve [B], from the image
     worst: dict[str, tuple[int, list[str]]] = field(default_factory=dict)
     problems: list[str] = field(default_factory=list)
 
@@ -353,7 +357,38 @@ def load_target(d: Path, tools: argparse.Namespace) -> Target:
             f.frame, f.dynamic, f.frame_src, f.calls = fr, dyn, "disasm", set(calls)
     problems = prune_call_edges(funcs)
     return Target(name, compiled, linked, linked_cat, pulled, funcs, symbols,
+                  stack_reserve=absolute_symbol(tools.nm, elf, RESERVE_SYMBOL),
                   problems=problems)
+
+
+def absolute_symbol(nm: str, elf: Path, name: str) -> int | None:
+    """The value of an absolute linker-script symbol (nm type A), or None."""
+    for ln in run([nm, str(elf)]).splitlines():
+        parts = ln.split()
+        if len(parts) == 3 and parts[1] in ("A", "a") and parts[2] == name:
+            return int(parts[0], 16)
+    return None
+
+
+def main_stack(t: Target) -> tuple[int, str] | None:
+    """Worst depth of the main stack (MSP) of the footprint image [B] and how it arises, or
+    None when the image has no Reset_Handler/main/ISR. Two phases (examples/
+    baremetal_isr.c): before SysTick is enabled, Reset_Handler -> main -> the deepest
+    library call (ph15_init, ph15_reset); afterwards main's loop calls nothing but wfi (the
+    QEMU build's finish() runs after SysTick is stopped), so the ISR with its FP exception
+    frame sits on Reset_Handler's and main's own frames."""
+    need = (RESET, MAIN, ISR)
+    if any(k not in t.funcs or t.funcs[k].frame is None for k in need):
+        return None
+    before, chain = t.stack(RESET)
+    isr_d, _ = t.stack(ISR)
+    frames = (t.funcs[RESET].frame or 0) + (t.funcs[MAIN].frame or 0)
+    during = frames + isr_d + EXC_FRAME_FP
+    if before >= during:
+        return before, "before SysTick: " + " > ".join(t.funcs[c].name for c in chain
+                                                        if c in t.funcs)
+    return during, (f"in the ISR: {RESET} + {MAIN} frames {frames} B + {ISR} {isr_d} B + "
+                    f"exception frame {EXC_FRAME_FP} B")
 
 
 def prune_call_edges(funcs: dict[str, Func]) -> list[str]:
@@ -436,6 +471,10 @@ def report(t: Target, budgets: dict) -> list[str]:
         out(f"  {ISR} (example ISR) {isr_d} B + exception frame {EXC_FRAME_FP} B = "
             f"{isr_d + EXC_FRAME_FP} B")
     out("  (* frame estimated from the disassembly: library code without -fstack-usage)")
+    msp = main_stack(t)
+    if msp is not None:
+        out(f"  main stack (MSP) of the image: {msp[0]} B, {msp[1]}; linker reserve "
+            f"{RESERVE_SYMBOL} = {t.stack_reserve} B")
 
     # ---- budgets ----------------------------------------------------------------------
     b = budgets.get(t.name, {})
@@ -451,6 +490,7 @@ def report(t: Target, budgets: dict) -> list[str]:
                              and t.funcs[p].frame is not None), default=0),
         "stack_isr": None if isr_d is None else isr_d + EXC_FRAME_FP,
     }
+    fails += main_stack_problems(t, msp)
     out("budgets (budgets.toml [" + t.name + "]):")
     for key, value in checks.items():
         limit = b.get(key)
@@ -483,6 +523,21 @@ def report(t: Target, budgets: dict) -> list[str]:
                          f"(pattern {pat!r}, budgets.toml [{t.name}] forbidden_symbols)")
     out()
     return fails
+
+
+def main_stack_problems(t: Target, msp: tuple[int, str] | None) -> list[str]:
+    """The image's main stack must fit the RAM cortexm.ld keeps free for it (its ASSERT
+    only checks that .data + .bss + the reserve fit the RAM): not a budgets.toml key, the
+    linker script's own figure, checked for every target."""
+    if msp is None:
+        return []
+    if t.stack_reserve is None:
+        return [f"{t.name}: the image has no {RESERVE_SYMBOL} symbol (firmware/examples/"
+                f"cortexm.ld): the main stack cannot be checked"]
+    if msp[0] > t.stack_reserve:
+        return [f"{t.name}: main stack {msp[0]} B ({msp[1]}) exceeds the linker script's "
+                f"{RESERVE_SYMBOL} = {t.stack_reserve} B (firmware/examples/cortexm.ld)"]
+    return []
 
 
 def main() -> int:

@@ -68,6 +68,11 @@ static volatile uint32_t g_faults;
 static volatile uint32_t g_not_ok; /* steps that did not return PH15_OK */
 static volatile int32_t g_last_status;
 static volatile uint32_t g_max_busy; /* longest ISR, in SysTick counts (core clock cycles) */
+/* the configuration and its error report are needed only by main's set-up, but on the
+ * stack they are main's frame for ever, under every ISR (1.3 KiB in the double build):
+ * static, so the main stack fits cortexm.ld's reserve (firmware/size_report.py checks) */
+static ph15_config g_cfg;
+static ph15_config_error g_err;
 
 void SysTick_Handler(void);
 void SysTick_Handler(void) {
@@ -138,20 +143,19 @@ static void finish(int ok) {
 /* noinline: nothing of main may be scheduled before Reset_Handler enables the FPU */
 int main(void) __attribute__((noinline));
 int main(void) {
-    ph15_config cfg;
-    ph15_config_error err;
+    ph15_config *const cfg = &g_cfg;
     ph15_real q[3];
 
-    ph15_config_default(&cfg); /* Table I simulation column, law V2, NDOB online */
-    cfg.reference = PH15_REF_SETPOINT; /* hold the tip where it is at reset */
-    cfg.setpoint[0] = PH15_R0;
-    cfg.setpoint[1] = PH15_R0;
-    cfg.setpoint[2] = PH15_R0;
-    cfg.use_host_qd = 0; /* encoders only: the runtime filters the backward difference */
-    if (ph15_init(&g_ctl, &cfg, &err) != PH15_OK) {
+    ph15_config_default(cfg); /* Table I simulation column, law V2, NDOB online */
+    cfg->reference = PH15_REF_SETPOINT; /* hold the tip where it is at reset */
+    cfg->setpoint[0] = PH15_R0;
+    cfg->setpoint[1] = PH15_R0;
+    cfg->setpoint[2] = PH15_R0;
+    cfg->use_host_qd = 0; /* encoders only: the runtime filters the backward difference */
+    if (ph15_init(&g_ctl, cfg, &g_err) != PH15_OK) {
 #ifdef PH15_EXAMPLE_QEMU
         put_str("config rejected: ");
-        put_str(err.field);
+        put_str(g_err.field);
         finish(0);
 #endif
         for (;;) {

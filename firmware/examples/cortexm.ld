@@ -16,8 +16,9 @@ MEMORY
 ENTRY(Reset_Handler)
 
 /* main stack (MSP) at the top of RAM; the ISR runs on it as well. _stack_reserve: the RAM
- * kept free for it below _estack, above .bss: 2 KiB covers the worst stack of the SysTick
- * ISR (M4F 512 B, budgets.toml; M7 double about 1.4 KiB with newlib's cos) with margin.
+ * kept free for it below _estack, above .bss. firmware/size_report.py fails the build when
+ * the image's worst main stack (set-up through ph15_reset, or main's frames plus the
+ * SysTick ISR, as the report prints it) exceeds it.
  * The ASSERT at the end makes a RAM too small for .data + .bss + the reserve a link
  * error instead of a stack silently growing into .bss. */
 _estack = ORIGIN(RAM) + LENGTH(RAM);

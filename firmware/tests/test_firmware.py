@@ -202,14 +202,20 @@ def test_float_step_stack_within_budget(proof):
 
 def test_linker_script_refuses_a_ram_too_small(proof, tmp_path):
     """examples/cortexm.ld asserts that .data + .bss + the 2 KiB stack reserve fit in RAM:
-    the footprint image links with the MPS2 map, and the same objects with RAM cut to
-    6 KiB (.bss of the M4F image is 4.4 KiB) fail to link with the script's message
-    instead of giving an image whose stack grows into .bss."""
+    the footprint image links with the MPS2 map, and the same objects with a RAM that
+    holds .data + .bss with less than the reserve to spare fail to link with the script's
+    message instead of giving an image whose stack grows into .bss."""
     built()
     script = (FW / "examples" / "cortexm.ld").read_text()
     assert "LENGTH = 4M\n}" in script
+    reserve = int(re.search(r"_stack_reserve = (0x[0-9a-fA-F]+);", script).group(1), 16)
+    ln = subprocess.run(["arm-none-eabi-size", str(OUT / "m4f" / "baremetal_isr.elf")],
+                        capture_output=True, text=True, check=True).stdout.splitlines()[1]
+    data, bss = int(ln.split()[1]), int(ln.split()[2])
+    ram_k = -(-(data + bss + reserve // 2) // 1024)  # fits .data + .bss, not the reserve
+    assert data + bss < ram_k * 1024 < data + bss + reserve
     small = tmp_path / "small.ld"
-    small.write_text(script.replace("LENGTH = 4M\n}", "LENGTH = 6K\n}"))
+    small.write_text(script.replace("LENGTH = 4M\n}", f"LENGTH = {ram_k}K\n}}"))
     m4f = ("-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard")
     objs = [str(OUT / "m4f" / "app" / "baremetal_isr.o"), str(OUT / "m4f" / "libph15.a")]
 
@@ -223,7 +229,36 @@ def test_linker_script_refuses_a_ram_too_small(proof, tmp_path):
     assert ok.returncode == 0, ok.stderr
     bad = link(small)
     assert bad.returncode != 0 and "RAM too small" in bad.stderr, bad.stderr
-    proof.record("4 MiB RAM links; 6 KiB: " + bad.stderr.strip().splitlines()[-1][:120])
+    proof.record(f"4 MiB RAM links; {ram_k} KiB (.data + .bss = {data + bss} B): "
+                 + bad.stderr.strip().splitlines()[-1][:120])
+
+
+def test_main_stack_fits_the_linker_reserve(proof):
+    """size_report.main_stack: the footprint image's worst main stack (set-up down to
+    ph15_reset, or Reset_Handler + main frames + the SysTick ISR with its FP exception
+    frame) is at most cortexm.ld's _stack_reserve, read from the linked image and equal to
+    the script's text; a reserve one byte short of it is a budget failure. (An audit of
+    the reserve found the M7 image at 2776 B with main's 1.3 KiB config on the stack.)"""
+    built()
+    script = (FW / "examples" / "cortexm.ld").read_text()
+    reserve = int(re.search(r"_stack_reserve = (0x[0-9a-fA-F]+);", script).group(1), 16)
+    figures = []
+    for name in ("m4f", "m7"):
+        t = target(name)
+        assert t.stack_reserve == reserve
+        msp = size_report.main_stack(t)
+        assert msp is not None
+        isr = t.stack(size_report.ISR)[0] + size_report.EXC_FRAME_FP
+        assert msp[0] >= max(t.stack(size_report.RESET)[0], isr)
+        assert size_report.main_stack_problems(t, msp) == [], msp
+        assert msp[0] <= reserve
+        t.stack_reserve = msp[0] - 1
+        short = size_report.main_stack_problems(t, msp)
+        assert len(short) == 1 and "exceeds the linker script" in short[0]
+        t.stack_reserve = None
+        assert "cannot be checked" in size_report.main_stack_problems(t, msp)[0]
+        figures.append(f"{name}: {msp[0]} B ({msp[1].split(':')[0]})")
+    proof.record(f"reserve {reserve} B; " + "; ".join(figures))
 
 
 def test_call_edges_without_a_node_are_problems(proof):
