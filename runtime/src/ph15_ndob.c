@@ -20,7 +20,9 @@
  * captured at a near-singular pose, where f_hat is invalid, is not used: offline_c is).
  * Every switch blends linearly from the compensation applied in the previous cycle to the
  * new target over blend_time (bumpless), and the torque-rate limit bounds the per-cycle
- * change in any case. AUTO runs the hands-on detector.
+ * change in any case. An OFFLINE request captures at the switch, once the observer has
+ * run handson_settle since the reset (ndob_mode = OFFLINE at reset: ONLINE until then);
+ * a request while OFFLINE captures anew. AUTO runs the hands-on detector.
  */
 #include "ph15_internal.h"
 
@@ -82,6 +84,7 @@ void ph15_mode_switch(const ph15_params *p, ph15_state *s, int32_t new_active,
     ph15_copy3(s->comp_prev, s->comp_from);
     s->blend_t = PH15_R(0.0);
     s->mode_active = new_active;
+    s->offline_capture = 0;
     (void)p;
 }
 
@@ -164,6 +167,20 @@ void ph15_compensation(const ph15_params *p, ph15_state *s, ph15_real dt,
         want = s->hands_on > 0 ? PH15_NDOB_OFFLINE : PH15_NDOB_ONLINE;
         if (s->hands_on > 0) {
             *flags |= PH15_FLAG_HANDS_ON;
+        }
+    }
+    if (s->ndob_age < p->handson_settle) {
+        s->ndob_age += dt_c;
+    }
+    if (s->offline_capture && want == PH15_NDOB_OFFLINE) {
+        /* an explicit OFFLINE request captures the estimate of a settled observer (5 / L
+         * after the reset; before, the estimate is still rising from 0 and a capture would
+         * hold part of the load for good): it waits in the mode in force; requested again
+         * while OFFLINE, it captures anew (a new tool, held still) */
+        if (s->ndob_age >= p->handson_settle) {
+            ph15_mode_switch(p, s, PH15_NDOB_OFFLINE, tau_ndob, f_hat, fhat_valid);
+        } else {
+            want = s->mode_active;
         }
     }
     if (want != s->mode_active) {

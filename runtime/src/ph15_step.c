@@ -91,12 +91,21 @@ PH15_NOINLINE static ph15_status fault_reaction(const ph15_params *p, ph15_state
      * the previous call, so the rate limit gets only this sample's interval (fuzz/RESULTS.md
      * finding F1: crediting dt_pending there too counted held time twice) */
     const ph15_real dt = dt_in + s->dt_pending;
-    const int hold = ph15_fault_reaction_of(cfg, s->fault) == PH15_REACT_HOLD;
     ph15_real target[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
     ph15_real qd[3] = {PH15_R(0.0), PH15_R(0.0), PH15_R(0.0)};
     ph15_real tau[3];
     uint32_t flags = flags_in; /* the thermal model's (step_impl) */
-    int i;
+    int hold, i;
+    /* a device error always ramps (the device cannot be trusted to execute a hold), also
+     * one that arrives after another cause latched a HOLD: sticky until ph15_reset(), the
+     * first cause stays the fault's (reliability.md row 14) */
+    if (in->device_ok == 0) {
+        s->ramp_forced = 1;
+    }
+    if (s->ramp_forced) {
+        flags |= PH15_FLAG_RAMP_FORCED;
+    }
+    hold = !s->ramp_forced && ph15_fault_reaction_of(cfg, s->fault) == PH15_REACT_HOLD;
     if (valid) {
         velocity(p, s, in, dt, qd, &flags);
         if (!ph15_finite3(qd)) {
@@ -413,7 +422,12 @@ ph15_status ph15_reset_pure(const ph15_params *params, const ph15_real q[3],
     ph15_model_eval(params, q, zero, &m);
     s->last_id = sample_id;
     s->mode_request = cfg->ndob_mode;
-    s->mode_active = cfg->ndob_mode == PH15_NDOB_AUTO ? PH15_NDOB_ONLINE : cfg->ndob_mode;
+    /* AUTO starts ONLINE while its detector settles; OFFLINE has no estimate to hold yet:
+     * ONLINE until the observer has settled, then the capture (ph15_compensation) */
+    s->mode_active = (cfg->ndob_mode == PH15_NDOB_AUTO || cfg->ndob_mode == PH15_NDOB_OFFLINE)
+                         ? PH15_NDOB_ONLINE
+                         : cfg->ndob_mode;
+    s->offline_capture = cfg->ndob_mode == PH15_NDOB_OFFLINE;
     s->hands_on = cfg->ndob_mode == PH15_NDOB_AUTO ? -1 : 0;
     s->fault = PH15_CAUSE_NONE;
     s->blend_t = cfg->blend_time; /* no blend pending */
@@ -451,6 +465,7 @@ ph15_status ph15_set_mode_pure(const ph15_params *params, ph15_state *s, int32_t
         return PH15_ERR_ARG;
     }
     s->mode_request = mode;
+    s->offline_capture = mode == PH15_NDOB_OFFLINE; /* also when OFFLINE: capture anew */
     if (mode == PH15_NDOB_AUTO) {
         /* -1: the detector's baselines follow the estimate for handson_settle before it
          * detects (a static load present at the switch, or still being learnt by the

@@ -1996,7 +1996,14 @@ static void test_row10_release_by_mode(void **unused) {
         loaded_config(&cfg, pi);
         cfg.ndob_mode = modes[n];
         assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
+        /* 300 ms free; OFFLINE: until its capture, which waits for handson_settle (a
+         * capture while blocked would hold the contact torque: the OFFLINE hazard) */
         assert_int_equal(sim_run(&S, 300), 0);
+        while (modes[n] == PH15_NDOB_OFFLINE && S.c.state.offline_capture) {
+            assert_int_equal(sim_run(&S, 1), 0);
+        }
+        assert_int_equal(S.out.ndob_mode, modes[n] == PH15_NDOB_AUTO ? PH15_NDOB_ONLINE
+                                                                     : modes[n]);
         S.x0[1] += PH15_R(0.05);
         S.pl.blocked = 1;
         assert_int_equal(sim_run(&S, 3000), 0);
@@ -2094,6 +2101,89 @@ static ph15_status offline_capture_tick(sim *s, const ph15_real q0[3], int singu
     return sim_commit(s);
 }
 
+/* Claim (audit finding): an OFFLINE request captures the estimate of a settled observer.
+ * (a) ndob_mode = OFFLINE at reset, with a payload the model does not know: ONLINE while
+ * the observer settles (handson_settle = 5 / L since the reset: bit for bit the ONLINE
+ * twin's run), then OFFLINE holding the estimate of the first cycle at that age; the
+ * captured compensation carries the load: after 3 s the tip sags less than a tenth of what
+ * OFF lets it (before, nothing was captured: OFFLINE at reset was OFF, the same sag).
+ * (b) An explicit request 0.1 s after the reset waits for the settling in the mode in
+ * force. (c) Requested again while OFFLINE, it captures anew (that cycle's estimate). */
+static void test_offline_request_captures_a_settled_estimate(void **unused) {
+    static ph15_real online_est[1000][3];
+    ph15_config cfg;
+    ph15_real pi[PH15_NPI];
+    double sag_offline, sag_off;
+    int k, switched = -1;
+    (void)unused;
+    loaded_config(&cfg, pi); /* the plant carries the payload ... */
+    cfg.p_model[PH15_P_PAYLOAD_MASS] = PH15_R(0.0); /* ... the model does not know it */
+    cfg.offline_frame = PH15_OFFLINE_JOINT;
+    cfg.ndob_mode = PH15_NDOB_ONLINE; /* the twin */
+    assert_int_equal(sim_init(&R, &cfg, t_pose(), pi), PH15_OK);
+    for (k = 0; k < 1000; ++k) {
+        assert_int_equal(sim_tick(&R), PH15_OK);
+        ph15_copy3(R.out.tau_ndob, online_est[k]);
+    }
+    /* (a) */
+    cfg.ndob_mode = PH15_NDOB_OFFLINE;
+    assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
+    assert_int_equal(S.c.state.offline_capture, 1);
+    for (k = 0; k < 1000; ++k) {
+        const int settled_before = S.c.state.ndob_age >= S.c.params.handson_settle;
+        assert_int_equal(sim_tick(&S), PH15_OK);
+        if (switched < 0 && S.out.ndob_mode == PH15_NDOB_OFFLINE) {
+            switched = k;
+            assert_false(settled_before); /* the first cycle that reached the settling */
+            assert_true(S.c.state.ndob_age >= S.c.params.handson_settle);
+            assert_true(t_bits_equal3(S.c.state.offline_c, online_est[k]));
+            assert_int_equal(S.c.state.offline_capture, 0);
+        } else if (switched < 0) {
+            assert_int_equal(S.out.ndob_mode, PH15_NDOB_ONLINE);
+            assert_true(t_bits_equal3(S.out.tau_ndob, online_est[k]));
+        }
+    }
+    assert_true(switched > 0);
+    assert_int_equal(sim_run(&S, 2000), 0);
+    sag_offline = fabs((double)(S.x0[1] - S.out.x[1]));
+    cfg.ndob_mode = PH15_NDOB_OFF;
+    assert_int_equal(sim_init(&R, &cfg, t_pose(), pi), PH15_OK);
+    assert_int_equal(sim_run(&R, 3000), 0);
+    sag_off = fabs((double)(R.x0[1] - R.out.x[1]));
+    assert_true(sag_offline < 0.1 * sag_off);
+    print_message("OFFLINE at reset: captured at cycle %d (handson_settle %.3f s); tip sag "
+                  "after 3 s %.1f mm (OFF: %.1f mm)\n", switched + 1,
+                  (double)S.c.params.handson_settle, 1e3 * sag_offline, 1e3 * sag_off);
+    /* (c) captures anew while OFFLINE */
+    {
+        ph15_real old_c[3];
+        ph15_copy3(S.c.state.offline_c, old_c);
+        S.x0[1] += PH15_R(0.01); /* another pose: another estimate in the JOINT frame */
+        assert_int_equal(sim_run(&S, 1000), 0);
+        assert_true(t_bits_equal3(S.c.state.offline_c, old_c)); /* no request: kept */
+        assert_int_equal(ph15_set_mode(&S.c, PH15_NDOB_OFFLINE), PH15_OK);
+        assert_int_equal(sim_tick(&S), PH15_OK);
+        assert_true(t_bits_equal3(S.c.state.offline_c, S.out.tau_ndob));
+        assert_false(t_bits_equal3(S.c.state.offline_c, old_c));
+        assert_true(S.out.flags & PH15_FLAG_BLENDING);
+        assert_int_equal(S.out.ndob_mode, PH15_NDOB_OFFLINE);
+    }
+    /* (b) */
+    cfg.ndob_mode = PH15_NDOB_ONLINE;
+    assert_int_equal(sim_init(&S, &cfg, t_pose(), pi), PH15_OK);
+    assert_int_equal(sim_run(&S, 100), 0);
+    assert_int_equal(ph15_set_mode(&S.c, PH15_NDOB_OFFLINE), PH15_OK);
+    for (k = 0; S.c.state.offline_capture; ++k) {
+        const int settled_before = S.c.state.ndob_age >= S.c.params.handson_settle;
+        assert_false(settled_before);
+        assert_int_equal(sim_tick(&S), PH15_OK);
+        assert_int_equal(S.out.ndob_mode,
+                         S.c.state.offline_capture ? PH15_NDOB_ONLINE : PH15_NDOB_OFFLINE);
+        assert_true(k < 1000);
+    }
+    assert_true(t_bits_equal3(S.c.state.offline_c, S.out.tau_ndob));
+}
+
 static void test_offline_cartesian_singular_capture(void **unused) {
     ph15_config cfg;
     int pose, k, i;
@@ -2110,7 +2200,8 @@ static void test_offline_cartesian_singular_capture(void **unused) {
         assert_int_equal(sim_init(&S, &cfg, q0, NULL), PH15_OK);
         S.pl.blocked = 1;
         S.host_qd = 1;
-        for (k = 0; k < 300; ++k) {
+        /* past handson_settle: an OFFLINE request captures a settled estimate at once */
+        for (k = 0; k < 300 || S.c.state.ndob_age < S.c.params.handson_settle; ++k) {
             const ph15_status st = offline_capture_tick(&S, q0, pose == 0);
             if (st != PH15_OK) {
                 print_error("pose %d cycle %d: %s (%s)\n", pose, k, ph15_status_name(st),
@@ -2584,6 +2675,7 @@ int main(void) {
         cmocka_unit_test(test_row07_stall_euler_observer),
         cmocka_unit_test(test_row08_singular_static),
         cmocka_unit_test(test_offline_cartesian_singular_capture),
+        cmocka_unit_test(test_offline_request_captures_a_settled_estimate),
         cmocka_unit_test(test_row08_singular_sweep),
         cmocka_unit_test(test_row09_joint_walls),
         cmocka_unit_test(test_row09_speed_limit),

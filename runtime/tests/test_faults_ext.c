@@ -699,6 +699,66 @@ static void test_row14_device_error_ramps_under_hold(void **unused) {
     }
 }
 
+/* Claim (row 14, audit finding): a device error that arrives after another cause latched a
+ * HOLD (a reference fault: HOLD by default) switches the reaction to RAMP for good: the
+ * torque ramps to zero at the rate limit even after the device reports OK again, the flag
+ * PH15_FLAG_RAMP_FORCED says why, out.fault keeps the first cause and the frozen record is
+ * unchanged; ph15_reset() clears it. Before, the HOLD went on while the device failed. */
+static void test_row14_device_error_after_a_hold_fault_ramps(void **unused) {
+    ph15_config cfg;
+    ph15_record rec0[PH15_RECORD_LEN], rec1[PH15_RECORD_LEN];
+    int32_t n0;
+    int k, i, zero_at = -1;
+    (void)unused;
+    ph15_config_default(&cfg);
+    assert_int_equal(cfg.ref_fault_reaction, PH15_REACT_HOLD);
+    assert_int_equal(setup_cfg(&S, &cfg), PH15_OK);
+    assert_int_equal(sim_run(&S, 300), 0);
+    for (k = 0; k < 2; ++k) { /* a persistent NaN reference latches ref_nonfinite */
+        sim_prepare(&S);
+        S.in.x_d[1] = t_qnan();
+        (void)sim_commit(&S);
+    }
+    assert_int_equal(S.c.state.fault, PH15_CAUSE_REF_NONFINITE);
+    for (k = 0; k < 300; ++k) { /* HOLD: the gravity torque is held, not ramped */
+        assert_int_equal(sim_tick(&S), PH15_FAULTED);
+        assert_false(S.out.flags & PH15_FLAG_RAMP_FORCED);
+    }
+    assert_true(t_max3abs(S.out.tau) > 0.01); /* the case is not vacuous: a load is held */
+    n0 = ph15_record_copy(&S.c.state, rec0, PH15_RECORD_LEN);
+    S.pl.blocked = 1; /* the arm rests on something: without torque it would sag beyond the
+                       * range ph15_reset accepts */
+    sim_prepare(&S);
+    S.in.device_ok = 0; /* one device error, then the device reports OK again */
+    assert_int_equal(sim_commit(&S), PH15_FAULTED);
+    assert_int_equal(S.out.fault, PH15_CAUSE_REF_NONFINITE);
+    assert_true(S.out.flags & PH15_FLAG_RAMP_FORCED);
+    for (k = 0; k < 500; ++k) {
+        ph15_real prev[3];
+        ph15_copy3(S.out.tau, prev);
+        assert_int_equal(sim_tick(&S), PH15_FAULTED);
+        assert_int_equal(S.out.fault, PH15_CAUSE_REF_NONFINITE);
+        assert_true(S.out.flags & PH15_FLAG_RAMP_FORCED);
+        assert_true(t_rate_ok(&S.c.params.cfg, prev, S.out.tau, (double)T_DT));
+        for (i = 0; i < 3; ++i) {
+            assert_true(t_abs(S.out.tau[i]) <= t_abs(prev[i])); /* toward zero only */
+        }
+        if (zero_at < 0 && S.out.tau[0] == PH15_R(0.0) && S.out.tau[1] == PH15_R(0.0) &&
+            S.out.tau[2] == PH15_R(0.0)) {
+            zero_at = k;
+        }
+    }
+    assert_true(zero_at >= 0);
+    assert_int_equal(ph15_record_copy(&S.c.state, rec1, PH15_RECORD_LEN), n0);
+    assert_memory_equal(rec0, rec1, (size_t)n0 * sizeof(ph15_record));
+    assert_int_equal(sim_reset(&S), PH15_OK);
+    assert_int_equal(S.c.state.ramp_forced, 0);
+    assert_int_equal(sim_tick(&S), PH15_OK);
+    assert_false(S.out.flags & PH15_FLAG_RAMP_FORCED);
+    print_message("HOLD of a reference fault, then one device error: zero torque after %d "
+                  "cycles of ramp\n", zero_at + 1);
+}
+
 /* two consecutive NaN samples: REJECTED, then the fault latches (q_nonfinite) */
 static void latch_by_invalid_q(sim *s) {
     sim_prepare(s);
@@ -890,6 +950,7 @@ int main(void) {
         cmocka_unit_test(test_row14_device_error_observer_reset),
         cmocka_unit_test(test_row15_read_failures),
         cmocka_unit_test(test_row14_device_error_ramps_under_hold),
+        cmocka_unit_test(test_row14_device_error_after_a_hold_fault_ramps),
         cmocka_unit_test(test_row19_sample_id_wrap),
         cmocka_unit_test(test_row19_cycle_counter_wrap),
         cmocka_unit_test(test_row19_time_counter),

@@ -213,7 +213,7 @@ def test_c_and_python_loops_bit_identical(proof):
                         encoder_quantization=True, seed=3),
         controller=ControllerSpec(law=1, overrides=(("use_host_qd", 1), ("blend_time", 0.1))),
         payload=((0.0, PAYLOAD), (0.8, 0.045)),
-        modes=((0.4, 2), (1.6, 1)),
+        modes=((0.6, 2), (1.6, 1)),  # OFFLINE after handson_settle (0.52 s): at its tick
         force=hand,
     )
     for sc in (first, second):
@@ -230,8 +230,8 @@ def test_c_and_python_loops_bit_identical(proof):
         assert np.all(c.status == 0)
     # the events really happened, at their ticks
     assert np.all(c.payload[c.t < 0.8] == PAYLOAD) and np.all(c.payload[c.t >= 0.8] == 0.045)
-    assert np.all(c.ndob_mode[(c.t >= 0.4) & (c.t < 1.6)] == 2)
-    assert np.all(c.ndob_mode[c.t >= 1.6] == 1) and np.all(c.ndob_mode[c.t < 0.4] == 1)
+    assert np.all(c.ndob_mode[(c.t >= 0.6) & (c.t < 1.6)] == 2)
+    assert np.all(c.ndob_mode[c.t >= 1.6] == 1) and np.all(c.ndob_mode[c.t < 0.6] == 1)
     assert np.any(c.f_ext[:, 0] != 0.0) and np.all(c.f_ext[c.t >= 1.5] == 0.0)
 
 

@@ -52,7 +52,7 @@ extern "C" {
 #define PH15_VERSION_MINOR 1
 #define PH15_VERSION_PATCH 0
 /** Bumped whenever a public struct's layout or an enum value changes. */
-#define PH15_ABI_VERSION 6u
+#define PH15_ABI_VERSION 7u
 
 #ifdef PH15_USE_FLOAT
 typedef float ph15_real;
@@ -91,7 +91,11 @@ typedef enum ph15_law {
 typedef enum ph15_ndob_mode {
     PH15_NDOB_OFF = 0,     /**< no compensation */
     PH15_NDOB_ONLINE = 1,  /**< tau = tauhat_imp - tau_NDOB(t) every cycle */
-    PH15_NDOB_OFFLINE = 2, /**< tau = tauhat_imp - c, c captured when switched */
+    PH15_NDOB_OFFLINE = 2, /**< tau = tauhat_imp - c, c captured when switched: at each
+                                OFFLINE request (ph15_set_mode, also while OFFLINE: a new
+                                capture), once the observer has run handson_settle
+                                (5 / L) since ph15_reset(); until then the mode in force
+                                stays (ONLINE when ndob_mode = OFFLINE at reset) */
     PH15_NDOB_AUTO = 3     /**< hands-on detector chooses ONLINE / OFFLINE (beyond the paper) */
 } ph15_ndob_mode;
 
@@ -122,7 +126,9 @@ typedef enum ph15_reference {
 typedef enum ph15_fault_reaction {
     PH15_REACT_RAMP = 0, /**< torque ramps to zero at the rate limit */
     PH15_REACT_HOLD = 1  /**< gravity compensation of the last valid state + joint damping
-                              (a device error always ramps: the device cannot be trusted) */
+                              (a device error always ramps: the device cannot be trusted;
+                              one during a latched HOLD switches it to RAMP for good,
+                              PH15_FLAG_RAMP_FORCED) */
 } ph15_fault_reaction;
 
 /** Why a sample was rejected or a fault latched (first cause wins). */
@@ -159,6 +165,9 @@ typedef enum ph15_cause {
                                             stop: braking torque acts (reliability.md row 9) */
 #define PH15_FLAG_THERMAL 0x0800u      /**< a motor's modelled winding is above thermal_warn_c:
                                             its torque limit is folded back toward tau_cont */
+#define PH15_FLAG_RAMP_FORCED 0x1000u  /**< the latched fault ramps because a device error
+                                            arrived (as its cause or later), whatever the
+                                            first cause's reaction (out.fault keeps it) */
 
 /* ---------------------------------------------------------------------------------- */
 /* Configuration                                                                       */
@@ -403,6 +412,11 @@ typedef struct ph15_state {
     int32_t record_head;    /**< next slot of the ring buffer */
     int32_t record_count;   /**< valid entries (<= PH15_RECORD_LEN) */
     int32_t record_frozen;  /**< 1 once a fault latched: the record is kept */
+    int32_t ramp_forced;    /**< 1 once a device error arrived (the fault's cause or a later
+                                 one): the reaction is RAMP until ph15_reset() */
+    int32_t offline_capture; /**< 1: an OFFLINE request waits for its capture (cleared by
+                                  the switch; set by ph15_set_mode(OFFLINE) and by a
+                                  reset with ndob_mode = OFFLINE) */
     uint32_t cycles, rejected, dt_rejected, skipped_ids;
     ph15_real time;         /**< [s] since reset */
     ph15_real dt_pending;   /**< [s] time the held torque acted since the last accepted q
@@ -424,6 +438,8 @@ typedef struct ph15_state {
     ph15_real baseline[3];  /**< hands-on detector: f_hat baseline [N] */
     ph15_real baseline_tau[3]; /**< tau_NDOB baseline [N m] (OFFLINE capture in AUTO) */
     ph15_real dwell;        /**< [s] detector dwell timer */
+    ph15_real ndob_age;     /**< [s] observer run time since ph15_reset(), counted up to
+                                 handson_settle (an OFFLINE capture waits for it) */
     ph15_real frozen_t;     /**< [s] q bit-identical under torque */
     ph15_real x_start[3];   /**< x at reset (setpoint ramp start, smoothing start) */
     ph15_real x_filt[3];    /**< smoothed reference */
@@ -502,7 +518,9 @@ ph15_status ph15_reset(ph15_controller *c, const ph15_real q[3], uint32_t sample
  *  PH15_OK, PH15_REJECTED or PH15_FAULTED. */
 ph15_status ph15_step(ph15_controller *c, const ph15_input *in, ph15_output *out);
 
-/** Request an NDOB mode; the switch is blended over cfg.blend_time (bumpless). */
+/** Request an NDOB mode; the switch is blended over cfg.blend_time (bumpless). OFFLINE
+ *  captures the estimate at the switch (requested again while OFFLINE: captures anew), or
+ *  once the observer has settled when requested within handson_settle of the reset. */
 ph15_status ph15_set_mode(ph15_controller *c, int32_t mode);
 
 /** Pure step for hosts that cannot keep state (Simulink): s_out = f(params, s_in, in).

@@ -72,7 +72,7 @@ __all__ = [
 # --------------------------------------------------------------------------------------
 
 #: PH15_ABI_VERSION this binding was written for.
-ABI_VERSION = 6
+ABI_VERSION = 7
 #: PH15_NP, PH15_NPI (ph15_gen_params.h), PH15_RECORD_LEN (ph15.h).
 NP = 49
 NPI = 22
@@ -173,6 +173,7 @@ class Flag(enum.IntFlag):
     QD_FILTERED = 0x0200
     SPEED_LIMIT = 0x0400
     THERMAL = 0x0800
+    RAMP_FORCED = 0x1000
 
 
 #: C enum type -> (Python mirror, prefix of its C constants); used by the header test.
@@ -355,6 +356,8 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("record_head", I32, None),
         ("record_count", I32, None),
         ("record_frozen", I32, None),
+        ("ramp_forced", I32, None),
+        ("offline_capture", I32, None),
         ("cycles", U32, None),
         ("rejected", U32, None),
         ("dt_rejected", U32, None),
@@ -375,6 +378,7 @@ STRUCT_SPECS: dict[str, tuple[tuple[str, str, str | None], ...]] = {
         ("baseline", R, "3"),
         ("baseline_tau", R, "3"),
         ("dwell", R, None),
+        ("ndob_age", R, None),
         ("frozen_t", R, None),
         ("x_start", R, "3"),
         ("x_filt", R, "3"),
