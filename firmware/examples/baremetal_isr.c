@@ -5,8 +5,10 @@
  * No vendor headers: the few core registers used (SysTick, SCB CPACR / SHPR3) are
  * defined below with their CMSIS names and Armv7-M ARM addresses. The board I/O is three
  * hooks, board_read_encoders(), board_write_torques() and board_device_ok(), which this
- * file defines weakly as a motionless fake (tool at rest at q = 0) so that the example
- * links and runs anywhere; a board support file overrides them.
+ * file defines weakly as a motionless fake (tool at rest at q = (0.1, 0.3, 0.4) rad, away
+ * from the home pose) so that the example links and runs anywhere; a board support file
+ * overrides them. The controller holds the tip where it is at reset (x_d = x(q_reset)
+ * through the input reference): a surgical holder must not move when switched on.
  *
  * Build: `make -C firmware` (Cortex-M4F float build and Cortex-M7 double build, linked
  * with examples/cortexm.ld; this image is also the footprint measured by size_report.py).
@@ -51,9 +53,9 @@
 
 /* ---- board hooks (weak fakes: a tool at rest at the home pose) ---------------------- */
 __attribute__((weak)) void board_read_encoders(ph15_real q[3]) {
-    q[0] = PH15_R0;
-    q[1] = PH15_R0;
-    q[2] = PH15_R0;
+    q[0] = (ph15_real)0.1f;
+    q[1] = (ph15_real)0.3f;
+    q[2] = (ph15_real)0.4f;
 }
 __attribute__((weak)) void board_write_torques(const ph15_real tau[3]) { (void)tau; }
 __attribute__((weak)) int board_device_ok(void) { return 1; }
@@ -68,6 +70,9 @@ static volatile uint32_t g_faults;
 static volatile uint32_t g_not_ok; /* steps that did not return PH15_OK */
 static volatile int32_t g_last_status;
 static volatile uint32_t g_max_busy; /* longest ISR, in SysTick counts (core clock cycles) */
+#ifdef PH15_EXAMPLE_QEMU
+static volatile uint32_t g_max_ref_err_nm; /* max |x_d - x| over the run [nm] */
+#endif
 /* the configuration and its error report are needed only by main's set-up, but on the
  * stack they are main's frame for ever, under every ISR (1.3 KiB in the double build):
  * static, so the main stack fits cortexm.ld's reserve (firmware/size_report.py checks) */
@@ -91,6 +96,17 @@ void SysTick_Handler(void) {
     }
     g_last_status = (int32_t)st;
     g_ticks += 1u;
+#ifdef PH15_EXAMPLE_QEMU
+    {
+        int i;
+        for (i = 0; i < 3; ++i) {
+            const ph15_real e = g_out.x_d[i] - g_out.x[i];
+            const float nm = 1e9f * (float)(e < PH15_R0 ? -e : e);
+            const uint32_t v = nm < 4e9f ? (uint32_t)nm : 0xFFFFFFFFu;
+            g_max_ref_err_nm = v > g_max_ref_err_nm ? v : g_max_ref_err_nm;
+        }
+    }
+#endif
     if (SysTick_CTRL & SysTick_CTRL_COUNTFLAG) { /* wrapped again meanwhile: this */
         g_overruns += 1u;                         /* step took longer than 1 ms */
     } else {
@@ -134,6 +150,8 @@ static void finish(int ok) {
     put_u32(g_overruns);
     put_str(" max_isr_counts ");
     put_u32(g_max_busy);
+    put_str(" max_ref_err_nm ");
+    put_u32(g_max_ref_err_nm);
     put_str(ok ? "\nBAREMETAL OK\n" : "\nBAREMETAL FAIL\n");
     /* ADP_Stopped_ApplicationExit (0x20026): exit status 0; RunTimeErrorUnknown: 1 */
     (void)semihost(0x18u, (const void *)(uintptr_t)(ok ? 0x20026u : 0x20023u));
@@ -147,10 +165,9 @@ int main(void) {
     ph15_real q[3];
 
     ph15_config_default(cfg); /* Table I simulation column, law V2, NDOB online */
-    cfg->reference = PH15_REF_SETPOINT; /* hold the tip where it is at reset */
-    cfg->setpoint[0] = PH15_R0;
-    cfg->setpoint[1] = PH15_R0;
-    cfg->setpoint[2] = PH15_R0;
+    /* hold the tip where it is at reset: x_d from the input, set below to x(q_reset) (a
+     * SETPOINT reference would ramp the tip to cfg.setpoint, the home pose for 0) */
+    cfg->reference = PH15_REF_INPUT;
     cfg->use_host_qd = 0; /* encoders only: the runtime filters the backward difference */
     if (ph15_init(&g_ctl, cfg, &g_err) != PH15_OK) {
 #ifdef PH15_EXAMPLE_QEMU
@@ -166,6 +183,7 @@ int main(void) {
     memset(&g_in, 0, sizeof g_in);
     g_in.device_ok = 1;
     g_in.dt = (ph15_real)(1.0f / (float)SERVO_HZ);
+    memcpy(g_in.x_d, g_ctl.state.x_start, sizeof g_in.x_d); /* x(q) at the reset; at rest */
 
     SCB_SHPR3 = (SCB_SHPR3 & 0x00FFFFFFu) | (0x00u << 24); /* SysTick: highest priority */
     SysTick_LOAD = SYSTICK_CLOCK_HZ / SERVO_HZ - 1u;

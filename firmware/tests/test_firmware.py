@@ -356,7 +356,8 @@ def test_static_stack_bound_covers_qemu_measurement(proof):
 @needs_qemu
 def test_baremetal_isr_example_runs(proof):
     """examples/baremetal_isr.c (vector table, SysTick at 1 kHz calling ph15_step, no vendor
-    headers) runs under QEMU for 200 ticks with every step PH15_OK, no fault and no overrun."""
+    headers) runs under QEMU for 200 ticks with every step PH15_OK, no fault and no overrun,
+    holding the tip where it was at reset (x_d = x on every tick)."""
     qemu_images()
     import compare_qemu
 
@@ -390,13 +391,17 @@ def test_baremetal_isr_example_runs(proof):
     assert p.returncode == 0 and "BAREMETAL OK" in text, text
     m = re.search(
         r"ticks (\d+) status (\S+) faults (\d+) not_ok (\d+) overruns (\d+) "
-        r"max_isr_counts (\d+)",
+        r"max_isr_counts (\d+) max_ref_err_nm (\d+)",
         text,
     )
     assert m and int(m.group(1)) >= 200 and m.group(2) == "PH15_OK"
     # every step PH15_OK (not only the last: a rejected sample once passed), no fault, no
     # overrun
     assert int(m.group(3)) == 0 and int(m.group(4)) == 0 and int(m.group(5)) == 0
+    # the tip is held where it was at reset (the fake board rests away from home): the
+    # reference is x(q_reset) on every tick (an audit found the example ramping it to the
+    # home pose, 121 mm away for a real arm, with every step PH15_OK)
+    assert int(m.group(7)) == 0
 
 
 @cache

@@ -18,11 +18,8 @@ int main(void) {
     ph15_real q[3];
     uint32_t k;
 
-    ph15_config_default(&cfg);         /* Table I simulation column, law V2, NDOB online */
-    cfg.reference = PH15_REF_SETPOINT; /* hold the tip where it is */
-    cfg.setpoint[0] = 0;
-    cfg.setpoint[1] = 0;
-    cfg.setpoint[2] = 0;
+    ph15_config_default(&cfg);      /* Table I simulation column, law V2, NDOB online */
+    cfg.reference = PH15_REF_INPUT; /* x_d from the input: here, where the tip is at reset */
     if (ph15_init(&ctl, &cfg, &err) != PH15_OK) {
         fprintf(stderr, "config rejected: %s: %s\n", err.field, err.reason);
         return 1;
@@ -32,6 +29,7 @@ int main(void) {
 
     memset(&in, 0, sizeof in);
     in.device_ok = 1;
+    memcpy(in.x_d, ctl.state.x_start, sizeof in.x_d); /* hold the tip: x(q) at the reset */
     for (k = 1; k <= 1000; ++k) { /* your 1 kHz tick */
         in.sample_id = k;         /* strictly increasing per new encoder sample */
         in.dt = (ph15_real)1e-3;  /* measured period [s] */
