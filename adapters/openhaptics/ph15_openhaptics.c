@@ -12,7 +12,7 @@ void ph15_oh_config_default(ph15_oh_config *ocfg) {
     ocfg->convention.sign[1] = 1.0;
     ocfg->convention.sign[2] = 1.0;
     ocfg->convention.joint3_relative = 0; /* §1.3: its joint 3 is absolute, like theta3 */
-    ocfg->dt_source = PH15_OH_DT_NOMINAL;
+    ocfg->dt_source = PH15_OH_DT_UPDATE_RATE; /* measured: the runtime sees stalls */
     ocfg->device = HD_INVALID_HANDLE;
     ocfg->clock = NULL;
     ocfg->clock_user = NULL;
@@ -172,8 +172,14 @@ HDCallbackCode HDCALLBACK ph15_oh_reset_cb(void *user) {
     h = device_of(oh);
     hdBeginFrame(h);
     hdGetDoublev(HD_CURRENT_JOINT_ANGLES, oh->raw_q);
+    oh->calibration = hdCheckCalibration();
     bits = drain_errors(oh);
-    if (bits != 0 || oh->error_pending) {
+    if (oh->calibration != HD_CALIBRATION_OK) {
+        /* angles of an uncalibrated device are not the arm's: no reset (a running
+         * controller keeps its state; its servo ticks report device_ok = 0) */
+        oh->status = PH15_ERR_ARG;
+        oh->error_pending = oh->error_pending || bits != 0;
+    } else if (bits != 0 || oh->error_pending) {
         /* no reset on a device reporting errors (now, or after the last servo frame): the
          * error stays pending, so the next servo tick still reports device_ok = 0 and the
          * runtime latches (or keeps) its device fault, whose reaction ramps the torque */
@@ -220,6 +226,7 @@ HDCallbackCode HDCALLBACK ph15_oh_servo(void *user) {
     hdBeginFrame(h);
     hdGetDoublev(HD_CURRENT_JOINT_ANGLES, oh->raw_q);
     oh->in.dt = tick_dt(oh);
+    oh->calibration = hdCheckCalibration();
     bits = drain_errors(oh);
     if (bits & DRAIN_SCHEDULER) {
         command_zero(oh);
@@ -230,7 +237,8 @@ HDCallbackCode HDCALLBACK ph15_oh_servo(void *user) {
     }
     oh->counter++;
     oh->in.sample_id = oh->counter;
-    oh->in.device_ok = (bits == 0 && !oh->error_pending) ? 1 : 0;
+    oh->in.device_ok =
+        (bits == 0 && !oh->error_pending && oh->calibration == HD_CALIBRATION_OK) ? 1 : 0;
     oh->in.qd_valid = 0; /* the HD API reports no joint velocity */
     oh->error_pending = 0;
     ph15_oh_angles_to_paper(&oh->cfg.convention, oh->raw_q, oh->in.q);

@@ -12,23 +12,29 @@
  *     ph15_oh_config_default(&ocfg);            // conventions of phantom_model.md §1.3
  *     ph15_config_default(&cfg);                // the runtime's own configuration
  *     if (ph15_oh_init(&oh, &ocfg, &cfg, &err) != PH15_OK) { ... err.field, err.reason }
- *     hdEnable(HD_FORCE_OUTPUT);
  *     hdStartScheduler();
  *     hdScheduleSynchronous(ph15_oh_reset_cb, &oh, HD_DEFAULT_SCHEDULER_PRIORITY);
- *     if (oh.status != PH15_OK) { ... }        // e.g. angles implausible: not reset
+ *     if (oh.status != PH15_OK) { ... }        // angles implausible, an HD error, or not
+ *                                              // calibrated (oh.calibration): not reset
+ *     hdEnable(HD_FORCE_OUTPUT);               // forces only after a calibrated reset
  *     HDSchedulerHandle h = hdScheduleAsynchronous(ph15_oh_servo, &oh,
  *                                                  HD_MAX_SCHEDULER_PRIORITY);
  *     ...  // after a fault (oh.out.fault): hdScheduleSynchronous(ph15_oh_reset_cb, ...)
  *     hdStopScheduler(); hdUnschedule(h); hdDisableDevice(hHD);
  *
  * Per servo tick (ph15_oh_servo): hdBeginFrame; HD_CURRENT_JOINT_ANGLES [rad] (and
- * HD_INSTANTANEOUS_UPDATE_RATE for PH15_OH_DT_UPDATE_RATE); drain hdGetError(); fill
+ * HD_INSTANTANEOUS_UPDATE_RATE for PH15_OH_DT_UPDATE_RATE); hdCheckCalibration(); drain
+ * hdGetError(); fill
  * ph15_input (sample_id = +1 per tick, dt per dt_source, q converted, qd_valid = 0: the
  * HD API has no joint velocity, the runtime's filter is used); ph15_step; tau [N m] ->
  * [mN m] with the convention's sign; hdSetDoublev(HD_CURRENT_JOINT_TORQUE); hdEndFrame;
  * drain hdGetError() again.
  *
  * Errors:
+ *   - a device whose calibration is not HD_CALIBRATION_OK (reliability.md row 14: forces
+ *     only after calibration OK, the sawSensablePhantom pattern) is a device error: the
+ *     reset is refused, and a servo tick reports device_ok = 0 (the angles of an
+ *     uncalibrated device are not the arm's);
  *   - any HD error (device fault, warm motors, exceeded force/velocity, invalid call, ...)
  *     makes the NEXT ph15_input carry device_ok = 0, which latches the runtime's fault
  *     (PH15_CAUSE_DEVICE); the callback keeps running so the fault reaction (RAMP to zero
@@ -82,11 +88,14 @@ typedef struct ph15_oh_convention {
 
 /** Where dt comes from. hdGetSchedulerTimeStamp() is not offered: per hdScheduler.h it is
  *  the time since the start of the current frame (a duty-cycle measure), so differences of
- *  it are not the servo period. */
+ *  it are not the servo period. The default is a measured period: with NOMINAL the runtime
+ *  never sees a servo stall (an audit: after a 30 ms stall at 0.5 rad/s the velocity
+ *  estimate was 6.8x too large, at 1 rad/s a spurious encoder_jump fault ramped the
+ *  torque to zero), nor a scheduler rate other than 1 kHz. */
 typedef enum ph15_oh_dt_source {
-    PH15_OH_DT_NOMINAL = 0,     /**< the runtime's cfg.dt_nominal every tick (default) */
-    PH15_OH_DT_UPDATE_RATE = 1, /**< 1 / HD_INSTANTANEOUS_UPDATE_RATE (<= 0 or NaN: dt = 0,
-                                     which the runtime rejects as PH15_CAUSE_DT) */
+    PH15_OH_DT_NOMINAL = 0,     /**< the runtime's cfg.dt_nominal every tick */
+    PH15_OH_DT_UPDATE_RATE = 1, /**< 1 / HD_INSTANTANEOUS_UPDATE_RATE (default; <= 0 or NaN:
+                                     dt = 0, which the runtime rejects as PH15_CAUSE_DT) */
     PH15_OH_DT_CLOCK = 2        /**< difference of a caller-supplied monotonic clock [s] */
 } ph15_oh_dt_source;
 
@@ -112,6 +121,7 @@ typedef struct ph15_oh {
     uint32_t counter;       /**< sample id of the last tick */
     uint32_t device_errors; /**< HD errors seen since ph15_oh_init */
     HDErrorInfo last_error; /**< most recent HD error */
+    HDenum calibration;     /**< hdCheckCalibration() of the last tick or reset */
     double t_prev;          /**< PH15_OH_DT_CLOCK: clock at the previous tick [s] */
     double raw_q[3];        /**< last HD_CURRENT_JOINT_ANGLES [rad] */
     double tau_mNm[3];      /**< last HD_CURRENT_JOINT_TORQUE written [mN m] */
@@ -120,7 +130,7 @@ typedef struct ph15_oh {
 /** At most this many hdGetError() calls per drain (bounded servo time). */
 #define PH15_OH_MAX_ERRORS_PER_DRAIN 16
 
-/** Defaults: see ph15_oh_convention; dt_source NOMINAL; device HD_INVALID_HANDLE. */
+/** Defaults: see ph15_oh_convention; dt_source UPDATE_RATE; device HD_INVALID_HANDLE. */
 void ph15_oh_config_default(ph15_oh_config *ocfg);
 
 /** Validate ocfg (err->field e.g. "convention.sign[0]"; "abi" when the runtime library
@@ -131,8 +141,9 @@ ph15_status ph15_oh_init(ph15_oh *oh, const ph15_oh_config *ocfg, const ph15_con
                          ph15_config_error *err);
 
 /** hdScheduleSynchronous callback: read the angles, ph15_reset at them (clears a fault),
- *  command zero torque; result in oh->status. Refused (PH15_ERR_ARG) when the device
- *  reports an error, now or after the last servo frame: the error stays pending, so the
+ *  command zero torque; result in oh->status. Refused (PH15_ERR_ARG) when the device is
+ *  not calibrated (oh->calibration), or reports an error, now or after the last servo
+ *  frame: the error stays pending, so the
  *  next servo tick reports device_ok = 0 and the runtime latches (or keeps) its device
  *  fault; or when the runtime refuses the angles. A refused reset changes neither the
  *  controller nor the torque a running adapter commands (no step: the fault reaction

@@ -19,6 +19,7 @@ void hd_fake_reset(void) {
     memset(&hd_fake_state, 0, sizeof hd_fake_state);
     hd_fake_state.device = 7u;
     hd_fake_state.update_rate = 1000.0;
+    hd_fake_state.calibration = HD_CALIBRATION_OK;
 }
 
 void hd_fake_push_error(HDerror code) {
@@ -115,6 +116,11 @@ void hdSetDoublev(HDenum pname, const HDdouble *params) {
         hd_fake_state.violations++;
         hd_fake_push_error(HD_INVALID_ENUM);
     }
+}
+
+HDenum hdCheckCalibration(void) {
+    log_call(HD_FAKE_CHECK_CALIBRATION, 0u, 0u);
+    return hd_fake_state.calibration;
 }
 
 HDdouble hdGetSchedulerTimeStamp(void) {

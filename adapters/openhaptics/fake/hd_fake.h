@@ -18,7 +18,8 @@ typedef enum hd_fake_kind {
     HD_FAKE_GET = 4,
     HD_FAKE_SET = 5,
     HD_FAKE_GET_ERROR = 6,
-    HD_FAKE_TIMESTAMP = 7
+    HD_FAKE_TIMESTAMP = 7,
+    HD_FAKE_CHECK_CALIBRATION = 8
 } hd_fake_kind;
 
 typedef struct hd_fake_call {
@@ -33,6 +34,7 @@ typedef struct hd_fake {
     HDdouble joint_angles[3];   /* HD_CURRENT_JOINT_ANGLES [rad] */
     HDdouble update_rate;       /* HD_INSTANTANEOUS_UPDATE_RATE [Hz] */
     HDdouble timestamp;         /* hdGetSchedulerTimeStamp() [s] */
+    HDenum calibration;         /* hdCheckCalibration() (reset: HD_CALIBRATION_OK) */
     /* pending errors: hdGetError() returns the most recent first, then HD_SUCCESS */
     HDErrorInfo errors[HD_FAKE_MAX_ERRORS];
     int n_errors;
@@ -49,7 +51,7 @@ typedef struct hd_fake {
 
 extern hd_fake hd_fake_state;
 
-/** Everything back to a quiet device: 1 kHz, angles 0, no errors, empty log. */
+/** Everything back to a quiet device: 1 kHz, angles 0, calibrated, no errors, empty log. */
 void hd_fake_reset(void);
 /** Queue an error (it is also what the next hdGetError() returns first). */
 void hd_fake_push_error(HDerror code);

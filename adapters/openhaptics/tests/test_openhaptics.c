@@ -66,7 +66,7 @@ static void test_default_convention(void **unused) {
     assert_true(o.convention.sign[0] == -1.0 && o.convention.sign[1] == 1.0 &&
                 o.convention.sign[2] == 1.0);
     assert_int_equal(o.convention.joint3_relative, 0);
-    assert_int_equal(o.dt_source, PH15_OH_DT_NOMINAL);
+    assert_int_equal(o.dt_source, PH15_OH_DT_UPDATE_RATE); /* measured: stalls are seen */
     assert_true(o.device == HD_INVALID_HANDLE);
     ph15_oh_angles_to_paper(&o.convention, raw, q);
     assert_true(q[0] == (ph15_real)-0.3 && q[1] == (ph15_real)-0.2 && q[2] == (ph15_real)0.5);
@@ -253,6 +253,66 @@ static int clock_calls;
 static double fake_clock(void *user) {
     int *calls = (int *)user;
     return clock_values[(*calls)++ & 3];
+}
+
+/* The default time source sees a servo stall (an audit finding against the former default,
+ * NOMINAL): joint 2 turning at 0.5 rad/s, then one 30 ms stall, which the scheduler
+ * reports as an instantaneous rate of 1000/30 Hz. With the default that sample's dt is
+ * out of bounds: rejected, its 30 ms credited to the next, which is OK with the filtered
+ * velocity still 0.5 rad/s; with NOMINAL the stall's tick reads
+ * the 30 ms of motion as one period: the velocity estimate is many times too large (or
+ * the sample is rejected as an encoder jump). */
+static void test_default_dt_source_sees_a_stall(void **unused) {
+    const double raw0[3] = {-0.3, 0.4, 0.5};
+    const double w = 0.5; /* rad/s */
+    int src;
+    double qd_after[2];
+    (void)unused;
+    for (src = 0; src < 2; ++src) {
+        ph15_oh_config o;
+        ph15_config cfg;
+        double angle = raw0[1];
+        int k;
+        ph15_oh_config_default(&o);
+        if (src == 1) {
+            o.dt_source = PH15_OH_DT_NOMINAL;
+        }
+        ph15_config_default(&cfg);
+        start(&o, &cfg, raw0);
+        for (k = 1; k <= 500; ++k) {
+            angle += w * 1e-3;
+            hd_fake_state.joint_angles[1] = angle;
+            assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+            assert_int_equal(oh.status, PH15_OK);
+        }
+        assert_true(fabs((double)oh.out.qd[1] - w) < 1e-3 * w);
+        angle += w * 30e-3; /* the stall */
+        hd_fake_state.joint_angles[1] = angle;
+        hd_fake_state.update_rate = 1000.0 / 30.0;
+        assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+        if (src == 0) {
+            /* dt = 30 ms > dt_max: this sample is rejected and its time credited to the
+             * next one (the runtime's stall rule, ph15_step.c held_interval) */
+            assert_int_equal(oh.status, PH15_REJECTED);
+            assert_int_equal(oh.out.reject_cause, PH15_CAUSE_DT);
+            angle += w * 1e-3;
+            hd_fake_state.joint_angles[1] = angle;
+            hd_fake_state.update_rate = 1000.0;
+            assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+            assert_int_equal(oh.status, PH15_OK);
+        }
+        qd_after[src] = oh.status == PH15_OK ? (double)oh.out.qd[1] : HUGE_VAL;
+    }
+    assert_true(fabs(qd_after[0] - w) < 1e-3 * w);
+    assert_true(qd_after[1] > 2.0 * w);
+    if (qd_after[1] == HUGE_VAL) {
+        print_message("30 ms stall at %.1f rad/s: qd after it %.4f rad/s (default, measured "
+                      "dt); with dt NOMINAL the stall's sample is not OK (%s)\n", w,
+                      qd_after[0], ph15_cause_name(oh.out.reject_cause));
+    } else {
+        print_message("30 ms stall at %.1f rad/s: qd after it %.4f rad/s (default, measured "
+                      "dt); %.3g rad/s with dt NOMINAL\n", w, qd_after[0], qd_after[1]);
+    }
 }
 
 static void test_dt_sources(void **unused) {
@@ -523,6 +583,67 @@ static void test_reset_refused_while_running_keeps_the_fault(void **unused) {
     }
 }
 
+/* Calibration (reliability.md row 14: "calibration not OK -> FAULT ... forces enabled only
+ * after calibration OK"; an audit found it unchecked): an uncalibrated device is refused a
+ * reset (zero torque, not running); once calibrated the reset succeeds; a tick whose
+ * hdCheckCalibration() is not OK reports device_ok = 0, so the runtime latches its device
+ * fault and the torque ramps to zero at the rate limit; a reset is refused until the
+ * device is calibrated again, then recovers. */
+static void test_calibration_not_ok_is_a_device_fault(void **unused) {
+    const double raw0[3] = {-0.3, 0.4, 0.5};
+    ph15_oh_config o;
+    ph15_config cfg;
+    ph15_config_error err;
+    double prev[3];
+    int k, i;
+    (void)unused;
+    ph15_oh_config_default(&o);
+    ph15_config_default(&cfg);
+    hd_fake_reset();
+    device_pose(raw0, 0);
+    assert_int_equal(ph15_oh_init(&oh, &o, &cfg, &err), PH15_OK);
+    hd_fake_state.calibration = HD_CALIBRATION_NEEDS_UPDATE;
+    hd_fake_state.torque[1] = 77.0;
+    assert_int_equal(ph15_oh_reset_cb(&oh), HD_CALLBACK_DONE);
+    assert_int_equal(oh.status, PH15_ERR_ARG);
+    assert_int_equal(oh.calibration, HD_CALIBRATION_NEEDS_UPDATE);
+    assert_int_equal(oh.running, 0);
+    assert_true(hd_fake_state.torque[1] == 0.0); /* never run: zero commanded */
+    assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_DONE); /* not reset */
+    hd_fake_state.calibration = HD_CALIBRATION_OK;
+    start(&o, &cfg, raw0); /* calibrated: the reset succeeds */
+    for (k = 1; k <= 200; ++k) {
+        device_pose(raw0, k);
+        assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+        assert_int_equal(oh.status, PH15_OK);
+    }
+    memcpy(prev, hd_fake_state.torque, sizeof prev);
+    assert_true(fabs(prev[0]) + fabs(prev[1]) + fabs(prev[2]) > 100.0); /* a load held */
+    hd_fake_state.calibration = HD_CALIBRATION_NEEDS_MANUAL_INPUT;
+    for (k = 201; k <= 400; ++k) {
+        device_pose(raw0, k);
+        assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+        assert_int_equal(oh.status, PH15_FAULTED);
+        assert_int_equal(oh.out.fault, PH15_CAUSE_DEVICE);
+        for (i = 0; i < 3; ++i) {
+            const double step = 1000.0 * (double)cfg.dtau_max[i] * (double)cfg.dt_nominal;
+            assert_true(fabs(hd_fake_state.torque[i] - prev[i]) <= step * (1.0 + 1e-6));
+            assert_true(fabs(hd_fake_state.torque[i]) <= fabs(prev[i]));
+        }
+        memcpy(prev, hd_fake_state.torque, sizeof prev);
+    }
+    assert_true(prev[0] == 0.0 && prev[1] == 0.0 && prev[2] == 0.0);
+    assert_int_equal(ph15_oh_reset_cb(&oh), HD_CALLBACK_DONE);
+    assert_int_equal(oh.status, PH15_ERR_ARG); /* still not calibrated */
+    hd_fake_state.calibration = HD_CALIBRATION_OK;
+    assert_int_equal(ph15_oh_reset_cb(&oh), HD_CALLBACK_DONE);
+    assert_int_equal(oh.status, PH15_OK);
+    device_pose(raw0, ++k);
+    assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+    assert_int_equal(oh.status, PH15_OK);
+    assert_int_equal(hd_fake_state.violations, 0);
+}
+
 /* NaN angles from the device are the runtime's business: rejected (torque held), and a
  * second consecutive one latches the fault. */
 static void test_nan_angles(void **unused) {
@@ -566,6 +687,8 @@ int main(void) {
         cmocka_unit_test(test_not_reset_or_null_is_done),
         cmocka_unit_test(test_reset_refused),
         cmocka_unit_test(test_reset_refused_while_running_keeps_the_fault),
+        cmocka_unit_test(test_calibration_not_ok_is_a_device_fault),
+        cmocka_unit_test(test_default_dt_source_sees_a_stall),
         cmocka_unit_test(test_nan_angles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

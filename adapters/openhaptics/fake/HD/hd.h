@@ -77,6 +77,12 @@ HDAPI void HDAPIENTRY hdEndFrame(HHD hHD);
 HDAPI HDErrorInfo HDAPIENTRY hdGetError(void);
 HDAPI void HDAPIENTRY hdGetDoublev(HDenum pname, HDdouble *params);
 HDAPI void HDAPIENTRY hdSetDoublev(HDenum pname, const HDdouble *params);
+/* calibration (hdDefines.h): hdCheckCalibration() returns one of these */
+#define HD_CALIBRATION_OK 0x5000
+#define HD_CALIBRATION_NEEDS_UPDATE 0x5001
+#define HD_CALIBRATION_NEEDS_MANUAL_INPUT 0x5002
+HDAPI HDenum HDAPIENTRY hdCheckCalibration(void);
+
 /* "time in seconds since the start of the frame" (hdScheduler.h): NOT a clock */
 HDAPI HDdouble HDAPIENTRY hdGetSchedulerTimeStamp(void);
 
