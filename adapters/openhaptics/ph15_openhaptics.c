@@ -186,6 +186,13 @@ HDCallbackCode HDCALLBACK ph15_oh_reset_cb(void *user) {
         oh->status = PH15_ERR_ARG;
         oh->error_pending = 1;
     } else {
+        if (oh->running && oh->ctl.state.fault != PH15_CAUSE_NONE) {
+            /* the reset wipes the runtime's record of the latched fault: keep a copy (a
+             * refused reset leaves the fault latched, so the copy is still its record) */
+            oh->fault_record_n = ph15_record_copy(&oh->ctl.state, oh->fault_record,
+                                                  PH15_RECORD_LEN);
+            oh->fault_cause = oh->ctl.state.fault;
+        }
         ph15_oh_angles_to_paper(&oh->cfg.convention, oh->raw_q, q);
         oh->status = ph15_reset(&oh->ctl, q, oh->counter);
     }

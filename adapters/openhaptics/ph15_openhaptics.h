@@ -125,6 +125,11 @@ typedef struct ph15_oh {
     double t_prev;          /**< PH15_OH_DT_CLOCK: clock at the previous tick [s] */
     double raw_q[3];        /**< last HD_CURRENT_JOINT_ANGLES [rad] */
     double tau_mNm[3];      /**< last HD_CURRENT_JOINT_TORQUE written [mN m] */
+    /* the record of the last fault a successful ph15_oh_reset_cb cleared (the reset wipes
+     * the runtime's own), oldest first: read it from a synchronous callback */
+    ph15_record fault_record[PH15_RECORD_LEN];
+    int32_t fault_record_n; /**< entries in fault_record (0: no fault cleared yet) */
+    int32_t fault_cause;    /**< that fault's first cause (ph15_cause) */
 } ph15_oh;
 
 /** At most this many hdGetError() calls per drain (bounded servo time). */

@@ -416,9 +416,17 @@ static void check_fault_ramp(HDerror code, int at_end_of_frame) {
     assert_int_equal(oh.last_error.errorCode, code);
     assert_int_equal(oh.done, 0);
     assert_int_equal(hd_fake_state.violations, 0);
-    /* recovery: only an explicit reset leaves the fault */
+    /* recovery: only an explicit reset leaves the fault; the adapter keeps its record (the
+     * reset wipes the runtime's): it ends at the faulting cycle, PH15_CAUSE_DEVICE */
+    assert_int_equal(oh.fault_record_n, 0);
     assert_int_equal(ph15_oh_reset_cb(&oh), HD_CALLBACK_DONE);
     assert_int_equal(oh.status, PH15_OK);
+    assert_true(oh.fault_record_n > 1 && oh.fault_record_n <= PH15_RECORD_LEN);
+    assert_int_equal(oh.fault_cause, PH15_CAUSE_DEVICE);
+    assert_int_equal(oh.fault_record[oh.fault_record_n - 1].status, PH15_FAULTED);
+    assert_int_equal(oh.fault_record[oh.fault_record_n - 1].cause, PH15_CAUSE_DEVICE);
+    assert_int_equal(oh.fault_record[oh.fault_record_n - 2].status, PH15_OK);
+    assert_int_equal(oh.ctl.state.record_count, 0); /* the runtime's own: wiped */
     device_pose(raw0, k);
     assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
     assert_int_equal(oh.status, PH15_OK);

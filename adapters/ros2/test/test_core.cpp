@@ -207,15 +207,40 @@ static void test_lifecycle_and_faults() {
     CHECK(std::fabs(static_cast<double>(o.qd[0]) + 0.1) < 1e-6);
     CHECK(std::fabs(static_cast<double>(o.qd[1]) + 0.2) < 1e-6);
     CHECK(std::fabs(static_cast<double>(o.qd[2]) - 0.1) < 1e-6);  // 0.3 + (-0.2)
-    // a velocity interface not yet written (NaN, ros2_control's initial value): that sample
-    // uses the runtime's filter instead of being rejected (and two of them faulting)
+    // a velocity interface not yet written since activate (NaN, ros2_control's initial
+    // value): those samples use the runtime's filter instead of being rejected (and two of
+    // them faulting); once the hardware has written a finite velocity, a NaN is a failed
+    // sensor: rejected (qd_nonfinite), and a second one latches (an audit finding: before,
+    // a velocity that stayed NaN switched to the filter for good, unnoticed)
     const double v_nan[3] = {NAN, 0.0, 0.0};
+    core.deactivate();
+    CHECK(core.activate(p) == PH15_OK);
     for (int k = 0; k < 3; ++k) {
         CHECK(core.update(p, v_nan, 1e-3, true, effort) == PH15_OK);
         CHECK((core.output().flags & PH15_FLAG_QD_FILTERED) != 0u);
     }
-    CHECK(core.update(p, v, 1e-3, true, effort) == PH15_OK);  // a written one is used again
+    CHECK(core.update(p, v, 1e-3, true, effort) == PH15_OK);  // written: used from now on
     CHECK((core.output().flags & PH15_FLAG_QD_FILTERED) == 0u);
+    CHECK(core.update(p, v_nan, 1e-3, true, effort) == PH15_REJECTED);
+    CHECK(core.output().reject_cause == PH15_CAUSE_QD_NONFINITE);
+    CHECK(core.update(p, v_nan, 1e-3, true, effort) == PH15_FAULTED);
+    CHECK(core.output().fault == PH15_CAUSE_QD_NONFINITE);
+    // the recovery keeps the fault's record: its last entry is the faulting cycle
+    {
+        const ph15_record *rec = nullptr;
+        std::int32_t cause = -1;
+        CHECK(core.last_fault_record(&rec, &cause) > 0);  // the device fault's, earlier
+        CHECK(cause == PH15_CAUSE_DEVICE);
+        core.deactivate();
+        CHECK(core.activate(p) == PH15_OK);
+        const std::int32_t n = core.last_fault_record(&rec, &cause);
+        CHECK(n > 1 && n <= PH15_RECORD_LEN);
+        CHECK(cause == PH15_CAUSE_QD_NONFINITE);
+        CHECK(rec[n - 1].status == PH15_FAULTED && rec[n - 1].cause == PH15_CAUSE_QD_NONFINITE);
+        CHECK(rec[n - 2].status == PH15_REJECTED);
+        ph15_record now[PH15_RECORD_LEN];
+        CHECK(ph15_record_copy(&core.controller()->state, now, PH15_RECORD_LEN) == 0);  // reset
+    }
 }
 
 int main() {

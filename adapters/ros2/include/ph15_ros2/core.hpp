@@ -125,13 +125,30 @@ public:
     /// on_activate: start at the measured positions (hardware convention), from inactive
     /// only (ros2_control activates once; a second activate while running would reset
     /// mid-motion: PH15_ERR_STATE, nothing changes). Clears a latched fault. No allocation.
+    /// A latched fault's record (the cycles that led to it) is kept before the reset clears
+    /// it: last_fault_record().
     ph15_status activate(const double position[3]) noexcept {
         if (!ctl_ || active_) return PH15_ERR_STATE;
         ph15_real q[3];
         opt_.joints.position_to_paper(position, q);
+        if (reset_once_ && ctl_->state.fault != PH15_CAUSE_NONE) {
+            fault_record_n_ = ph15_record_copy(&ctl_->state, fault_record_.data(),
+                                               static_cast<std::int32_t>(fault_record_.size()));
+            fault_cause_ = ctl_->state.fault;
+        }
         const ph15_status st = ph15_reset(ctl_.get(), q, sample_id_);
         active_ = st == PH15_OK;
+        reset_once_ = reset_once_ || active_;
+        velocity_written_ = false;
         return st;
+    }
+
+    /// The record of the last fault a recovery (activate) cleared, oldest first, and its
+    /// first cause; 0 entries before any. Copy it out from a non-RT thread as needed.
+    std::int32_t last_fault_record(const ph15_record **entries, std::int32_t *cause) const noexcept {
+        if (entries != nullptr) *entries = fault_record_.data();
+        if (cause != nullptr) *cause = fault_cause_;
+        return fault_record_n_;
     }
 
     void deactivate() noexcept { active_ = false; }
@@ -151,11 +168,16 @@ public:
         in_.device_ok = device_ok ? 1 : 0;
         opt_.joints.position_to_paper(position, in_.q);
         // a velocity interface holds NaN until the hardware writes it (ros2_control's
-        // initial value): per sample, use it only when finite, else the runtime's filter
-        in_.qd_valid = (opt_.use_velocity && velocity != nullptr && std::isfinite(velocity[0]) &&
-                        std::isfinite(velocity[1]) && std::isfinite(velocity[2]))
-                           ? 1
-                           : 0;
+        // initial value): until the first finite sample after activate, a non-finite one
+        // falls back to the runtime's filter; afterwards it is the sensor's failure and goes
+        // to the runtime, which rejects it (qd_nonfinite) and latches when it persists
+        const bool finite = velocity != nullptr && std::isfinite(velocity[0]) &&
+                            std::isfinite(velocity[1]) && std::isfinite(velocity[2]);
+        if (opt_.use_velocity && finite) {
+            velocity_written_ = true;
+        }
+        in_.qd_valid =
+            (opt_.use_velocity && velocity != nullptr && (finite || velocity_written_)) ? 1 : 0;
         if (in_.qd_valid) {
             opt_.joints.rate_to_paper(velocity, in_.qd);
         }
@@ -189,6 +211,11 @@ private:
     ph15_output out_{};
     std::uint32_t sample_id_{0};
     bool active_{false};
+    bool reset_once_{false};        // the state has been reset (its fault field is real)
+    bool velocity_written_{false};  // a finite velocity arrived since activate
+    std::array<ph15_record, PH15_RECORD_LEN> fault_record_{};
+    std::int32_t fault_record_n_{0};
+    std::int32_t fault_cause_{PH15_CAUSE_NONE};
 };
 
 }  // namespace ph15_ros2
