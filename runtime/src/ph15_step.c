@@ -254,7 +254,9 @@ PH15_NOINLINE static int32_t run_cycle(const ph15_params *p, ph15_state *s,
 
     if (s->dt_cached < PH15_R(0.0)) {
         /* first sample after reset (not s->cycles == 0: that counter wraps after 2^32
-         * cycles, 49.7 days): no previous interval; start the estimate at 0 */
+         * cycles, 49.7 days): no previous interval; the estimate z + Y qd starts at 0
+         * (z = -Y qd), and this cycle's update, with u_prev = 0, then gives
+         * tau_NDOB = (1 - e^{-L dt}) Y qd (ZOH; an audit measured 1.83e-4 N m at 2 rad/s) */
         for (i = 0; i < 3; ++i) {
             s->z[i] = -cfg->ndob_Y[i] * out->qd[i];
         }
