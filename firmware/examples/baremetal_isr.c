@@ -206,7 +206,13 @@ extern uint32_t _estack, _sidata, _sdata, _edata, _sbss, _ebss;
 void Reset_Handler(void);
 void Default_Handler(void);
 
+/* HardFault and every unexpected exception: the last PWM torque must not stay on while the
+ * core halts here (nothing calls ph15_step any more): zero it first. A product also arms
+ * its MCU's independent watchdog (fed from SysTick_Handler), which catches a core that
+ * stops without an exception; the MPS2 model used here has none set up (fault table row 7). */
 void Default_Handler(void) {
+    const ph15_real zero[3] = {PH15_R0, PH15_R0, PH15_R0};
+    board_write_torques(zero);
     for (;;) {
     }
 }
