@@ -248,7 +248,24 @@ def main(argv: list[str] | None = None) -> int:
         r["returncode"] != 0 for r in runs.get("soak", []))
     if failed_suites:
         sys.stdout.write("a test suite failed under coverage (see build/coverage/*.log)\n")
-    return 1 if missing or failed_suites else 0
+    stale = readme_mismatch(summ["total"])
+    if stale:
+        sys.stdout.write(stale + "\n")
+    return 1 if missing or failed_suites or stale else 0
+
+
+def readme_mismatch(total: dict) -> str:
+    """'' when the README's coverage row prints this run's totals (at its 0.1 % rounding),
+    else what differs: the README's figure is a claim, and this run is its test."""
+    readme = (REPO / "README.md").read_text()
+    m = re.search(r"lines (\d+\.\d) %, branches (\d+\.\d) %", readme)
+    if m is None:
+        return "README.md has no 'lines X %, branches Y %' coverage figure"
+    want = (f"{total['line_pct']:.1f}", f"{total['branch_pct']:.1f}")
+    if (m.group(1), m.group(2)) != want:
+        return (f"README.md says lines {m.group(1)} %, branches {m.group(2)} %; this run "
+                f"measured lines {want[0]} %, branches {want[1]} %: update the README")
+    return ""
 
 
 if __name__ == "__main__":

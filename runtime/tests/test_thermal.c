@@ -246,6 +246,53 @@ static void test_temperatures_survive_reset_and_init(void **unused) {
     assert_int_equal(ph15_reset(&fresh, q, 1u), PH15_OK);
     assert_true(fresh.state.T_w[0] == cfg.thermal_max_c - cfg.thermal_ambient_c);
     assert_true(fresh.state.T_h[0] < fresh.state.T_w[0] && fresh.state.T_h[0] > PH15_R(0.0));
+    /* every other way a kept state can be unusable gets the same hottest state
+     * (ph15_thermal_carry; each case is one of its branches, make coverage requires them):
+     * a corrupt housing value, a corrupt reference ambient (all joints), and a kept rise
+     * that a shift to this config's ambient takes beyond the model's range (winding,
+     * housing) */
+    {
+        static ph15_controller alt; /* a copy: the checks below go on with fresh */
+        const ph15_real lim = cfg.thermal_max_c - cfg.thermal_ambient_c;
+        const double th_hot = (double)lim * (double)cfg.thermal_r_ha /
+                              (double)(cfg.thermal_r_wh + cfg.thermal_r_ha);
+        const ph15_real big = PH15_R(10.0) * lim - PH15_R(1.0); /* plausible, near the top */
+        int c;
+        alt = fresh;
+        for (c = 0; c < 4; ++c) {
+            for (i = 0; i < 3; ++i) { /* a sane kept state: 5 K and 3 K rises */
+                alt.state.T_w[i] = PH15_R(5.0);
+                alt.state.T_h[i] = PH15_R(3.0);
+            }
+            alt.state.T_ambient_ref = cfg.thermal_ambient_c;
+            if (c == 0) {
+                alt.state.T_h[2] = -t_inf();
+            } else if (c == 1) {
+                alt.state.T_ambient_ref = t_qnan();
+            } else { /* 5 K warmer reference: the kept rises grow by 5 K */
+                alt.state.T_ambient_ref = cfg.thermal_ambient_c + PH15_R(5.0);
+                if (c == 2) {
+                    alt.state.T_w[2] = big;
+                } else {
+                    alt.state.T_h[2] = big;
+                }
+            }
+            assert_int_equal(ph15_reset(&alt, q, 1u), PH15_OK);
+            for (i = 0; i < 3; ++i) {
+                const int hottest = i == 2 || c == 1;
+                if (hottest) {
+                    assert_true(alt.state.T_w[i] == lim);
+                    assert_true(fabs((double)alt.state.T_h[i] - th_hot) <=
+                                4.0 * T_EPS * th_hot);
+                } else {
+                    const double shift = c >= 2 ? 5.0 : 0.0;
+                    assert_true((double)alt.state.T_w[i] == 5.0 + shift);
+                    assert_true((double)alt.state.T_h[i] == 3.0 + shift);
+                }
+            }
+            assert_true(alt.state.T_ambient_ref == cfg.thermal_ambient_c);
+        }
+    }
     assert_true(fresh.state.tau_lim[0] >= cfg.tau_cont[0] &&
                 (double)fresh.state.tau_lim[0] <=
                     (double)cfg.tau_cont[0] + 4.0 * T_EPS * (double)cfg.tau_max[0]);
