@@ -468,3 +468,103 @@ def test_qemu_cost_run_is_deterministic():
     assert a.cal == b.cal and a.null == b.null
     for k in a.ticks:
         assert (a.ticks[k] == b.ticks[k]).all(), k
+
+
+def _readme_rows() -> dict[str, re.Match]:
+    readme = (ROOT / "README.md").read_text()
+    m4f = re.search(
+        r"\| Cortex-M4F, float [^|]*\| ([\d ]+) B \(model (\d+) \+ runtime (\d+)\)[^|]*\| "
+        r"(\d+) B \(budget \d+ B: met; (\d+) B measured under QEMU\) \| (\d+) \((\d+)–(\d+)\), "
+        r"QEMU \| ≥ ([\d.]+) µs at 168 MHz", readme)
+    m7 = re.search(
+        r"\| Cortex-M7, double [^|]*\| ([\d ]+) B \(model (\d+) \+ runtime (\d+)\) \| "
+        r"(\d+) B [^|]*\| (\d+) \((\d+)–(\d+)\), QEMU \| ≥ ([\d.]+) µs at 216 MHz[^|]*, "
+        r"([\d.]+) µs at one instruction per cycle", readme)
+    assert m4f and m7, "README's Cortex-M rows changed shape: update this test with them"
+    return {"m4f": m4f, "m7": m7}
+
+
+@needs_qemu
+def test_readme_sizes_and_costs_are_this_build(proof):
+    """The README's "Sizes and per-step costs" rows for the Cortex-M builds print this
+    build's figures: .text reachable from ph15_step (total, model, runtime), the worst static
+    stack, the stack measured under QEMU (M4F), the QEMU instruction counts (median, min,
+    max of the normal path) and the time estimates derived from them (an audit found them
+    stale after runtime changes)."""
+    import compare_qemu
+
+    rows = _readme_rows()
+    cost = {x["target"]: x for x in cost_report()}
+    for name, m in rows.items():
+        model, rt, stack, _ = _step_figures(target(name))
+        c = cost[name]
+        s = c["step_normal"]
+        assert int(m.group(1).replace(" ", "")) == model + rt, name
+        assert (int(m.group(2)), int(m.group(3)), int(m.group(4))) == (model, rt, stack), name
+        k = 6 if name == "m4f" else 5
+        assert (int(m.group(k)), int(m.group(k + 1)), int(m.group(k + 2))) == (
+            round(s["median"]), round(s["min"]), round(s["max"])), name
+        e = c["estimate"]
+        assert float(m.group(k + 3)) == round(e["us_lower_bound"], 1), name
+        if name == "m7":
+            assert float(m.group(k + 4)) == round(e["us_at_1_ipc"], 1)
+    run = compare_qemu.run_qemu(
+        "qemu-system-arm", OUT / "qemu" / "replay_m4f.elf", float(BUDGETS["qemu"]["timeout_s"])
+    )
+    assert int(rows["m4f"].group(5)) == run.stack
+    proof.record("README rows: " + "; ".join(f"{n}: {m.group(0)[:60]}..." for n, m in
+                                              rows.items()))
+
+
+def _cost_table_rows(cost: dict[str, dict]) -> list[tuple[str, str, str]]:
+    """firmware/README.md's instruction table as cost.json gives it (same rounding)."""
+    a, b = cost["m4f"], cost["m7"]
+
+    def n(x: float) -> str:
+        return f"{round(x)}"
+
+    def mm(r: dict, k: str) -> str:
+        v = r[k]
+        return f"{n(v['median'])} ({n(v['min'])}–{n(v['max'])})"
+
+    def both(fn) -> tuple[str, str]:
+        return fn(a), fn(b)
+
+    rows = [
+        ("`ph15_step`, OK, normal path (1998 calls): median",
+         *both(lambda r: f"**{n(r['step_normal']['median'])}**")),
+        ("min / max", *both(lambda r: f"{n(r['step_normal']['min'])} / "
+                                      f"{n(r['step_normal']['max'])}")),
+        ("spread (max−min)/median", *both(lambda r: f"{100 * r['step_normal']['spread']:.1f} %")),
+        ("with host velocity (998): median (min–max)",
+         *both(lambda r: mm(r, "step_normal_host_qd"))),
+        ("with the built-in filter (1000): median (min–max)",
+         *both(lambda r: mm(r, "step_normal_filter_qd"))),
+        ("first call after `ph15_reset`", *both(lambda r: f"{r['step_first_after_reset']}")),
+        ("`ph15_step`, REJECTED (the stale sample, 1 call)",
+         *both(lambda r: n(r["step_by_status"]["REJECTED"]["median"]))),
+        ("trig floor (3 × sin + cos): median (min–max)", *both(lambda r: mm(r, "trig"))),
+        ("fused dynamics: median (min–max)", *both(lambda r: mm(r, "dynamics"))),
+        ("step / trig floor (medians)", *both(lambda r: f"{r['ratios']['step_over_trig']:.2f}")),
+        ("step / dynamics", *both(lambda r: f"{r['ratios']['step_over_dynamics']:.2f}")),
+        ("dynamics / trig floor", *both(lambda r: f"{r['ratios']['dynamics_over_trig']:.2f}")),
+    ]
+    return rows
+
+
+@needs_qemu
+def test_firmware_readme_cost_table_is_this_build(proof):
+    """firmware/README.md's table of instructions per call and its time estimates are this
+    run's `make -C firmware cost` figures (cost.json), at the table's rounding."""
+    cost = {x["target"]: x for x in cost_report()}
+    text = (FW / "README.md").read_text()
+    for label, m4f, m7 in _cost_table_rows(cost):
+        assert f"| {label} | {m4f} | {m7} |" in text, (label, m4f, m7)
+    a, b = cost["m4f"], cost["m7"]
+    assert (f"{round(a['step_normal']['median'])} / 168 MHz = "
+            f"**{a['estimate']['us_at_1_ipc']:.1f} µs** per median step, "
+            f"{a['estimate']['max_us_at_1_ipc']:.1f} µs") in text
+    assert (f"{round(b['step_normal']['median'])} / 216 MHz = "
+            f"{b['estimate']['us_at_1_ipc']:.1f} µs at one instruction per cycle") in text
+    assert f"half of that, {b['estimate']['us_lower_bound']:.1f} µs" in text
+    proof.record(f"{len(_cost_table_rows(cost))} table rows and 3 estimates match cost.json")
