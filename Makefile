@@ -79,8 +79,8 @@ sim: build ## the paper's Conditions 1-3 + the pHRI task in closed loop -> out/s
 sim-quick: build ## smoke run: every scenario for 0.5 s -> out/sim-quick/
 	$(PY) -m sim run --quick --no-csv --out out/sim-quick
 
-firmware: build ## Cortex-M4F/M7 builds, size/stack budgets (fails when exceeded), QEMU replay
-	$(MAKE) -C firmware all qemu-test VENV_PY=$(abspath $(PY))
+firmware: build ## Cortex-M4F/M7 builds, QEMU replay, then size/stack budgets (fails when exceeded)
+	$(MAKE) -C firmware qemu-test all VENV_PY=$(abspath $(PY))
 
 PREFIX ?= /usr/local
 install: ## install the C runtime (headers, libs, CMake + pkg-config packages) into PREFIX

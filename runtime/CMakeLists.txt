@@ -107,6 +107,10 @@ target_compile_options(example_servo_loop PRIVATE ${PH15_STRICT})
 target_link_libraries(example_servo_loop PRIVATE ph15)
 if(PH15_BUILD_TESTS)
   add_test(NAME example_servo_loop COMMAND example_servo_loop)
+  # the loop ran to its end with every step OK (not only "it did not crash"): the last
+  # status and no fault, as the example prints them
+  set_tests_properties(example_servo_loop PROPERTIES
+    PASS_REGULAR_EXPRESSION "status PH15_OK, fault none")
 endif()
 
 # ---------------------------------------------------------------------------------------

@@ -109,3 +109,39 @@ def test_readme_operation_counts(proof) -> None:
     assert n_pi == 22 and "Those 20 coefficients (plus l1, l2)" in text
     proof.record(f"fused {fused} SX operations, energy form {energy} ({energy / fused:.2f}x), "
                  f"{n_pi} lumped parameters")
+
+
+def _registered_tests() -> set[str]:
+    """Names of the tests that run: cmocka_unit_test(...) registrations in C and C++ test
+    files, `def test_*` in Python test files, `static void test_*()` called from a C++
+    main (the ROS 2 core test)."""
+    names: set[str] = set()
+    for d in TEST_DIRS:
+        for p in (REPO / d).rglob("*"):
+            if p.suffix not in (".c", ".cpp", ".py") or "build" in p.parts:
+                continue
+            text = p.read_text(errors="replace")
+            names |= set(re.findall(r"cmocka_unit_test\((test_\w+)\)", text))
+            names |= set(re.findall(r"^def (test_\w+)\(", text, re.M))
+            if p.suffix == ".cpp":
+                names |= set(re.findall(r"^\s+(test_\w+)\(\);", text, re.M))
+    return names
+
+
+def test_every_cited_test_name_is_a_registered_test(proof) -> None:
+    """Every `test_*` name the README and docs/fault_table.md cite in backticks is a test
+    that runs (a registered cmocka test or a pytest function), not only a word somewhere in
+    the sources; and every "`X.c` (double and float, N tests)" count equals X.c's
+    registrations (an audit found 13 claimed for 14)."""
+    docs = README + (REPO / "docs" / "fault_table.md").read_text()
+    cited = set(re.findall(r"`(test_\w+)`", docs)) - {n for n in re.findall(
+        r"`(test_\w+\.(?:py|c))`", docs)}
+    registered = _registered_tests()
+    missing = sorted(c for c in cited if c not in registered and not c.endswith(("_py", "_c")))
+    assert not missing, f"cited but not registered tests: {missing}"
+    counts = re.findall(r"`(\w+\.c)` \(double and float, (\d+) tests\)", docs)
+    for fname, n in counts:
+        path = next((REPO / "runtime" / "tests").glob(fname))
+        got = len(re.findall(r"cmocka_unit_test\(test_\w+\)", path.read_text()))
+        assert got == int(n), f"{fname}: {n} tests claimed, {got} registered"
+    proof.record(f"{len(cited)} cited test names registered; {len(counts)} test counts match")

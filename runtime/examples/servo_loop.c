@@ -16,6 +16,7 @@ int main(void) {
     ph15_input in;
     ph15_output out;
     ph15_real q[3];
+    ph15_status st = PH15_OK;
     uint32_t k;
 
     ph15_config_default(&cfg);      /* Table I simulation column, law V2, NDOB online */
@@ -25,7 +26,10 @@ int main(void) {
         return 1;
     }
     read_encoders(q);
-    ph15_reset(&ctl, q, 0u); /* also the explicit recovery after a fault */
+    if (ph15_reset(&ctl, q, 0u) != PH15_OK) { /* also the explicit recovery after a fault */
+        fprintf(stderr, "reset refused: implausible joint angles\n");
+        return 1; /* no step before a successful reset: it would write nothing */
+    }
 
     memset(&in, 0, sizeof in);
     in.device_ok = 1;
@@ -34,12 +38,19 @@ int main(void) {
         in.sample_id = k;         /* strictly increasing per new encoder sample */
         in.dt = (ph15_real)1e-3;  /* measured period [s] */
         read_encoders(in.q);      /* [rad]; q only: velocity is filtered inside */
-        if (ph15_step(&ctl, &in, &out) == PH15_FAULTED) {
+        st = ph15_step(&ctl, &in, &out);
+        if (st < 0) { /* a programming error (not initialised or reset): out is not written */
+            const ph15_real zero[3] = {0, 0, 0};
+            write_torques(zero);
+            return 1;
+        }
+        if (st == PH15_FAULTED) {
             /* out.tau is the safe reaction (ramp to zero); out.fault says why */
         }
-        write_torques(out.tau); /* [N m], finite and limited in every status */
+        write_torques(out.tau); /* [N m], finite and limited for OK, REJECTED and FAULTED */
     }
-    printf("tau = %g %g %g N m, status %s\n", (double)out.tau[0], (double)out.tau[1],
-           (double)out.tau[2], ph15_cause_name(out.fault));
+    printf("tau = %g %g %g N m, status %s, fault %s\n", (double)out.tau[0],
+           (double)out.tau[1], (double)out.tau[2], ph15_status_name(st),
+           ph15_cause_name(out.fault));
     return 0;
 }

@@ -299,7 +299,7 @@ typedef struct ph15_config {
 
 /** Why ph15_init() refused a configuration: the field (C name) and the reason. */
 typedef struct ph15_config_error {
-    const char *field;  /**< e.g. "K", "tau_max[1]"; string literal, never freed */
+    const char *field;  /**< e.g. "K", "tau_max" (a vector field is named without an index); string literal, never freed */
     const char *reason; /**< e.g. "not finite" */
 } ph15_config_error;
 
