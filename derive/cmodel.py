@@ -1,13 +1,16 @@
 """ctypes binding of the generated C model (generated/ph15_gen*.c), for tests and benches.
 
 ``load()`` compiles both scalar variants into one shared library under build/ (only when
-a source is newer than the library) with the same strict flags the firmware build uses,
-then exposes each generated function as a numpy-in, numpy-out call.
+the content of a source or header, the flags or the compiler differ from what the library
+was built from: a digest beside it, not file times, so a restored or touched-back file
+cannot leave a stale library under test) with the same strict flags the firmware build
+uses, then exposes each generated function as a numpy-in, numpy-out call.
 """
 
 from __future__ import annotations
 
 import ctypes
+import hashlib
 import os
 import subprocess
 from dataclasses import dataclass
@@ -39,19 +42,31 @@ def library_path(build_dir: Path = BUILD) -> Path:
     return build_dir / "libph15_gen_test.so"
 
 
+def build_digest(files: list[Path], cmd: list[str]) -> str:
+    """sha256 over the compile command and the bytes of every file it reads."""
+    h = hashlib.sha256("\0".join(cmd).encode())
+    for p in sorted(files):
+        h.update(b"\0" + p.name.encode() + b"\0" + p.read_bytes())
+    return h.hexdigest()
+
+
 def build(build_dir: Path = BUILD, cc: str | None = None) -> Path:
-    """Compile generated/*.c into a shared library (skipped when up to date)."""
+    """Compile generated/*.c into a shared library (skipped when the digest of the sources,
+    headers and command equals the one recorded beside the library)."""
     out = library_path(build_dir)
     sources = [GENERATED / s for s in SOURCES]
-    headers = list(GENERATED.glob("*.h"))
-    if out.exists() and all(out.stat().st_mtime >= p.stat().st_mtime for p in sources + headers):
-        return out
-    build_dir.mkdir(parents=True, exist_ok=True)
+    headers = sorted(GENERATED.glob("*.h"))
     compiler = cc or os.environ.get("CC", "cc")
     tmp = out.with_suffix(".so.tmp")
     cmd = [compiler, *CFLAGS, "-shared", "-o", str(tmp), *map(str, sources), "-lm"]
+    digest = build_digest(sources + headers, cmd)
+    stamp = out.with_suffix(".so.sha256")
+    if out.exists() and stamp.exists() and stamp.read_text().strip() == digest:
+        return out
+    build_dir.mkdir(parents=True, exist_ok=True)
     subprocess.run(cmd, check=True, capture_output=True, text=True)
     tmp.replace(out)
+    stamp.write_text(digest + "\n")
     return out
 
 

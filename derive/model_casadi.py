@@ -1,4 +1,6 @@
-"""The PHANToM model in CasADi SX, derived from energies; this graph is what becomes C.
+"""The PHANToM model in CasADi SX, derived from energies: the independent cross-check of the
+SymPy model (verify/test_model_agreement.py). The C is emitted from derive/model_code.py (the
+SymPy model lumped), not from this graph.
 
 Derivation (phantom_model.md §2.1; design_notes.md §2):
 

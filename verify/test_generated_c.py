@@ -634,3 +634,30 @@ def test_readme_figures_are_the_measured_ones(proof) -> None:
     support.assert_readme_states(f"max relative error {support.sci(dbl)} (double)")
     support.assert_readme_states(f"float error measured (≤ {support.sci(flt)})")
     proof.record(f"double {dbl:.3e}, float {flt:.3e} over {', '.join(support.SET_NAMES)}")
+
+
+def test_test_library_is_rebuilt_on_content_not_time(tmp_path, proof):
+    """cmodel.build() keys the compiled library under test on a digest of the sources'
+    bytes, the headers and the command, not on file times (an audit built a library, edited
+    a constant, set the file's time back, and the C-vs-symbolic test passed against the
+    stale library): an edited byte changes the digest whatever the mtime; an unchanged tree
+    reuses the library; a library whose recorded digest differs is rebuilt."""
+    import os
+
+    src = tmp_path / "a.c"
+    src.write_text("double f(void) { return -2.0; }\n")
+    st = src.stat()
+    d0 = cmodel.build_digest([src], ["cc", "-O2"])
+    src.write_text("double f(void) { return -2.2; }\n")
+    os.utime(src, ns=(st.st_atime_ns, st.st_mtime_ns))  # the time set back
+    assert cmodel.build_digest([src], ["cc", "-O2"]) != d0
+    assert cmodel.build_digest([src], ["cc", "-O3"]) != cmodel.build_digest([src], ["cc", "-O2"])
+    lib = cmodel.build(tmp_path)
+    stamp = lib.with_suffix(".so.sha256")
+    t_built = lib.stat().st_mtime_ns
+    assert cmodel.build(tmp_path) == lib and lib.stat().st_mtime_ns == t_built  # reused
+    stamp.write_text("0" * 64 + "\n")  # as if built from other sources
+    cmodel.build(tmp_path)
+    assert stamp.read_text().strip() != "0" * 64
+    proof.record("edited byte with its time set back: new digest; unchanged: reused; "
+                 "foreign digest: rebuilt")

@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derive import cmodel, codegen
+from derive import cmodel, codegen, layout
 from derive import mechanism as mech
 from derive import model_sympy as ms
 from derive.sx_to_sympy import function_to_sympy
@@ -210,6 +210,59 @@ def test_mass_symmetric_symbolically(proof) -> None:
             assert not nf.has(ms.S_TRIG[0], ms.C_TRIG[0]), f"{label} M depends on q1"
     proof.record(f"{checked} off-diagonal pairs proved equal (SymPy model and code graph); "
                  "normal forms of all 18 entries free of sin(q1), cos(q1)")
+
+
+def test_point_masses_and_rotors_by_outside_formulas_symbolically(proof) -> None:
+    """The tip payload, the rotors and the turret enter M, S and g as physics says, checked
+    against formulas written here, not the derivation's energy (an audit's mutants that
+    dropped the payload's weight, flipped its sign or doubled its kinetic energy in both
+    derivations passed every other proof). A point mass m at the tip x(q): dM/dm = J^T J,
+    d(S qd)/dm = J^T Jdot qd, dg/dm = g0 (dx_y/dq)^T (gravity along -y: U = m g0 x_y), with
+    J = dx/dq and Jdot = dJ/dt formed here from x; a rotor driving joint i through its
+    capstan: dM/d rotor_i = e_i e_i^T; the turret about the vertical joint-1 axis:
+    dM/d turret_Iyy = e_1 e_1^T; none of them in S's other terms or in g otherwise. Exact
+    normal forms, generic symbolic p, for the SymPy model and for the emitted mass,
+    coriolis and gravity graphs."""
+    model = _model()
+    by_name = {n: sym for n, sym in zip(layout.NAMES, P_SYMS, strict=True)}
+    m_sym, g0 = by_name["payload_mass"], by_name["gravity"]
+    J = model.x.jacobian(sp.Matrix(Q))  # formed here from x
+    Jd = J.applyfunc(ms.time_derivative)
+    qd = sp.Matrix(QD)
+    want_M = J.T * J
+    want_Sqd = J.T * Jd * qd
+    want_g = g0 * J[1, :].T
+    code_g = sp.Matrix(function_to_sympy(_functions()["gravity"], [Q, P_SYMS])[0])
+    checked = 0
+    for label, M, S, g in (("sympy", model.M, model.S, model.g),
+                           ("code", _code_mass(), _code_coriolis(), code_g)):
+        dM = M.diff(m_sym)
+        dSqd = (S * qd).diff(m_sym)
+        dg = g.diff(m_sym)
+        for got, want in ((dM, want_M), (dSqd, want_Sqd), (dg, want_g)):
+            for a, b in zip(got, want, strict=True):
+                assert ms.normal_form(a - b) == 0, label
+                checked += 1
+        for k in range(3):
+            e = sp.zeros(3, 3)
+            e[k, k] = 1
+            for a, b in zip(M.diff(by_name[f"rotor_{k + 1}"]), e, strict=True):
+                assert ms.normal_form(a - b) == 0, label
+                checked += 1
+        e = sp.zeros(3, 3)
+        e[0, 0] = 1
+        for a, b in zip(M.diff(by_name["turret_Iyy"]), e, strict=True):
+            assert ms.normal_form(a - b) == 0, label
+            checked += 1
+        for name in ("rotor_1", "rotor_2", "rotor_3", "turret_Iyy"):
+            # constant inertias about fixed axes: no Coriolis terms, no weight
+            for v in (*(S * qd).diff(by_name[name]), *g.diff(by_name[name])):
+                assert ms.normal_form(v) == 0, (label, name)
+                checked += 1
+    # non-vacuous: the payload terms are not zero
+    assert any(ms.normal_form(e) != 0 for e in want_g) and ms.normal_form(want_M[0, 0]) != 0
+    proof.record(f"{checked} entries proved: payload (J^T J, J^T Jdot qd, g0 J_y^T), rotors, "
+                 "turret; SymPy model and emitted graphs")
 
 
 # --------------------------------------------------------------------------------------
