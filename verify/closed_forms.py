@@ -79,6 +79,37 @@ C02_NUMBERS_3_1: dict[str, tuple[sp.Expr, str]] = {
 }
 
 
+# --- §1.1 forward kinematics, Jacobian and its derivative (the paper's frame) ------------------
+def fk_1_1() -> sp.Matrix:
+    """§1.1: x = s1 (l1 c2 + l2 s3), y = l2 - l2 c3 + l1 s2, z = -l1 + c1 (l1 c2 + l2 s3)."""
+    s1, c1 = sp.sin(q1), sp.cos(q1)
+    r = l1 * c2 + l2 * s3
+    return sp.Matrix([s1 * r, l2 - l2 * c3 + l1 * s2, -l1 + c1 * r])
+
+
+def jacobian_1_1() -> sp.Matrix:
+    """§1.1's J, with r = l1 c2 + l2 s3 (as printed, not differentiated here)."""
+    s1, c1 = sp.sin(q1), sp.cos(q1)
+    r = l1 * c2 + l2 * s3
+    return sp.Matrix([[c1 * r, -l1 * s1 * s2, l2 * s1 * c3],
+                      [0, l1 * c2, l2 * s3],
+                      [-s1 * r, -l1 * c1 * s2, l2 * c1 * c3]])
+
+
+def jacobian_dot_1_1() -> sp.Matrix:
+    """§1.1's Jdot, row by row as printed, with rdot = -l1 s2 qd2 + l2 c3 qd3."""
+    s1, c1 = sp.sin(q1), sp.cos(q1)
+    r = l1 * c2 + l2 * s3
+    rd = -l1 * s2 * qd2 + l2 * c3 * qd3
+    return sp.Matrix([
+        [-s1 * r * qd1 + c1 * rd, -l1 * (c1 * s2 * qd1 + s1 * c2 * qd2),
+         l2 * (c1 * c3 * qd1 - s1 * s3 * qd3)],
+        [0, -l1 * s2 * qd2, l2 * c3 * qd3],
+        [-c1 * r * qd1 - s1 * rd, l1 * (s1 * s2 * qd1 - c1 * c2 * qd2),
+         -l2 * (s1 * c3 * qd1 + c1 * s3 * qd3)],
+    ])
+
+
 def c02_mass_matrix() -> sp.Matrix:
     """§3.1 inertia matrix M(q) (M12 = M13 = 0)."""
     m11 = A0 + A2 * sp.cos(2 * q2) + A3 * sp.cos(2 * q3) + A4 * c2 * s3

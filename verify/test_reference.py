@@ -25,8 +25,9 @@ from functools import cache
 import numpy as np
 import sympy as sp
 
-from derive import cmodel, layout, params
+from derive import cmodel, codegen, layout, params
 from derive import model_sympy as ms
+from derive.sx_to_sympy import function_to_sympy
 from verify import closed_forms as cf
 from verify import support
 
@@ -309,6 +310,32 @@ def rounding_widen(exprs: sp.Matrix, p: np.ndarray, delta: dict[str, float]) -> 
     f = sp.lambdify(list(ms.P_SYMBOLS), grads, modules="numpy")
     gvals = np.abs(np.array(f(*p), dtype=float))
     return gvals @ np.array([delta[n] for n in names])
+
+
+# =============================================================================================
+# 0. §1.1 kinematics symbolically
+# =============================================================================================
+def test_kinematics_equal_the_published_closed_forms_symbolic(proof) -> None:
+    """The derived x(q), J and Jdot (SymPy model, and the emitted fk/jac/jacdot graphs) equal
+    phantom_model.md §1.1's closed forms identically, with C02's l1, l2 for the model's link
+    lengths (an audit noted the kinematics were compared with the document only at three
+    poses)."""
+    m = model()
+    sub = {ms.param_symbol("l1"): cf.l1, ms.param_symbol("l2"): cf.l2}
+    fns = codegen.casadi_functions()
+    P = list(ms.P_SYMBOLS)
+    Q, QD = list(ms.Q), list(ms.QD)
+    code_x = sp.Matrix(function_to_sympy(fns["fk"], [Q, P])[0])
+    code_J = sp.Matrix(3, 3, list(function_to_sympy(fns["jac"], [Q, P])[0]))
+    code_Jd = sp.Matrix(3, 3, list(function_to_sympy(fns["jacdot"], [Q, QD, P])[0]))
+    checked = 0
+    for label, x, J, Jd in (("sympy", m.x, m.J, m.Jdot), ("code", code_x, code_J, code_Jd)):
+        for got, want in ((x, cf.fk_1_1()), (J, cf.jacobian_1_1()),
+                          (Jd, cf.jacobian_dot_1_1())):
+            d = nf_matrix(got.xreplace(sub) - want)
+            assert d == sp.zeros(*want.shape), (label, d)
+            checked += len(want)
+    proof.record(f"{checked} entries identical (x, J, Jdot; SymPy model and emitted graphs)")
 
 
 # =============================================================================================
