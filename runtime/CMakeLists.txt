@@ -111,6 +111,15 @@ if(PH15_BUILD_TESTS)
   # status and no fault, as the example prints them
   set_tests_properties(example_servo_loop PROPERTIES
     PASS_REGULAR_EXPRESSION "status PH15_OK, fault none")
+  # the same example compiled for float and linked to the double library: a clean refusal
+  # by ph15_abi_compatible(), not a crash on wrongly sized structs
+  add_executable(example_servo_loop_abi_mismatch examples/servo_loop.c)
+  target_compile_options(example_servo_loop_abi_mismatch PRIVATE ${PH15_STRICT})
+  target_compile_definitions(example_servo_loop_abi_mismatch PRIVATE PH15_USE_FLOAT)
+  target_link_libraries(example_servo_loop_abi_mismatch PRIVATE ph15)
+  add_test(NAME example_servo_loop_abi_mismatch COMMAND example_servo_loop_abi_mismatch)
+  set_tests_properties(example_servo_loop_abi_mismatch PROPERTIES
+    PASS_REGULAR_EXPRESSION "ph15 library mismatch: [0-9.]+ \\(double\\)")
 endif()
 
 # ---------------------------------------------------------------------------------------

@@ -164,6 +164,14 @@ int main(void) {
     ph15_config *const cfg = &g_cfg;
     ph15_real q[3];
 
+    if (!ph15_abi_compatible()) { /* a library built for another scalar type or ABI */
+#ifdef PH15_EXAMPLE_QEMU
+        put_str("ph15 library mismatch\n");
+        finish(0);
+#endif
+        for (;;) {
+        }
+    }
     ph15_config_default(cfg); /* Table I simulation column, law V2, NDOB online */
     /* hold the tip where it is at reset: x_d from the input, set below to x(q_reset) (a
      * SETPOINT reference would ramp the tip to cfg.setpoint, the home pose for 0) */

@@ -19,6 +19,11 @@ int main(void) {
     ph15_status st = PH15_OK;
     uint32_t k;
 
+    if (!ph15_abi_compatible()) { /* e.g. -DPH15_USE_FLOAT here, the double library linked */
+        fprintf(stderr, "ph15 library mismatch: %s, ABI %u\n", ph15_version_string(),
+                (unsigned)ph15_abi_version());
+        return 1;
+    }
     ph15_config_default(&cfg);      /* Table I simulation column, law V2, NDOB online */
     cfg.reference = PH15_REF_INPUT; /* x_d from the input: here, where the tip is at reset */
     if (ph15_init(&ctl, &cfg, &err) != PH15_OK) {

@@ -20,8 +20,8 @@
  * controller must not be used by two threads at once.
  *
  * Scalar type: double by default; float when compiled with -DPH15_USE_FLOAT (Cortex-M4F).
- * The library and every translation unit including this header must agree (checked at
- * run time through ph15_sizeof_real()).
+ * The library and every translation unit including this header must agree: check it at
+ * start-up with ph15_abi_compatible() (the Python binding and the adapters do).
  *
  * Safety is always on (it has no switch): NaN/Inf/out-of-range inputs are rejected before
  * use and never clamped; stale, repeated and reordered samples are not used; encoder jumps
@@ -495,6 +495,21 @@ size_t ph15_sizeof_output(void);
 size_t ph15_sizeof_params(void);
 size_t ph15_sizeof_state(void);
 size_t ph15_sizeof_controller(void);
+
+/** 1 when the library linked agrees with this header as the caller compiled it: the same
+ *  ABI version, scalar type and struct sizes; else 0. Call it once at start-up, before
+ *  ph15_init: a caller built with -DPH15_USE_FLOAT and linked to the double library (both
+ *  export the same names) would otherwise pass structs of the wrong size. Inline on
+ *  purpose: it compares the caller's sizeof with the library's. */
+static inline int ph15_abi_compatible(void) {
+    return ph15_abi_version() == PH15_ABI_VERSION && ph15_sizeof_real() == sizeof(ph15_real) &&
+           ph15_sizeof_config() == sizeof(ph15_config) &&
+           ph15_sizeof_input() == sizeof(ph15_input) &&
+           ph15_sizeof_output() == sizeof(ph15_output) &&
+           ph15_sizeof_params() == sizeof(ph15_params) &&
+           ph15_sizeof_state() == sizeof(ph15_state) &&
+           ph15_sizeof_controller() == sizeof(ph15_controller);
+}
 
 /** Defaults: Table I "Simulation" column (K = 7.5 I, D = 2 sqrt(7.5) I, Mhat = 1e-3 I,
  *  Y = 9.58e-3 I), law V2, NDOB ONLINE, p_model = cavusoglu2002, the 1.5A's peak torques
