@@ -71,6 +71,20 @@ COMPARISONS: tuple[tuple[str, str, str], ...] = (
 
 # Runtime defaults (ph15_config.c, ph15_config_default) used when a scenario does not
 # override them.
+#: Table I of the paper, per column: the gains a claim about the paper is evaluated with.
+#: A scenario file with other gains still runs and prints its metrics, but its claims read
+#: "not evaluated" (an audit ran condition 2 with an observer 10x slower than Table I's, and
+#: the verdicts, built on the scenario's own L, still said "reproduced").
+TABLE_I: dict[str, dict[str, float]] = {
+    "simulation": {"K": 7.5, "D": 2.0 * math.sqrt(7.5), "Mhat": 1.0e-3, "Y": 9.58e-3},
+    "phri": {"K": 0.0, "D": 7.5, "Mhat": 1.0e-3, "Y": 9.58e-3},
+}
+_TABLE_I_COLUMN = {"condition1": "simulation", "condition2a": "simulation",
+                   "condition2b": "simulation", "condition3": "simulation", "phri": "phri"}
+#: P.2: the ONLINE switch must follow the release within this [s] (the paper's procedure).
+RELEASE_SWITCH_MAX = 0.1
+#: P.3: a switch whose compensation moves by less than this [N m] has nothing to blend.
+BLEND_EXCURSION_MIN = 1e-4
 _DEFAULT_MHAT = (1.0e-3, 1.0e-3, 1.0e-3)
 _DEFAULT_Y = (9.58e-3, 9.58e-3, 9.58e-3)
 _DEFAULT_QD_CUTOFF = 50.0
@@ -463,7 +477,25 @@ class _Results:
         self.comparisons = results.get("comparisons", {})
         self.files = {f.condition: f for f in files}
 
+    def table_i(self, condition: str, run_id: str) -> None:
+        """Raise _MissingError when the run's gains are not Table I's column for the
+        condition: the claims are about the paper's parameterisation."""
+        column = _TABLE_I_COLUMN.get(condition)
+        if column is None or condition not in self.files:
+            return
+        g = gains(self.files[condition].run(run_id).scenario)
+        want = TABLE_I[column]
+        got = {"K": g.K, "D": g.D, "Mhat": g.mhat, "Y": g.Y}
+        bad = [k for k, v in got.items()
+               if not np.allclose(v, want[k], rtol=1e-9, atol=0.0)]
+        if bad:
+            raise _MissingError(
+                f"{condition}/{run_id}: {', '.join(f'{k} = {got[k]}' for k in bad)} differ "
+                f"from Table I ({column}: " + ", ".join(f"{k} = {want[k]:.6g}" for k in bad)
+                + "): the paper's claims are not evaluated on other gains")
+
     def m(self, condition: str, run_id: str, *path: str) -> Any:
+        self.table_i(condition, run_id)
         cur: Any = self.runs.get(condition, {}).get(run_id)
         if cur is None:
             raise _MissingError(f"run {condition}/{run_id} has not been simulated")
@@ -477,9 +509,12 @@ class _Results:
     def scenario(self, condition: str, run_id: str) -> Scenario:
         if condition not in self.files:
             raise _MissingError(f"no scenario file for {condition}")
+        self.table_i(condition, run_id)
         return self.files[condition].run(run_id).scenario
 
     def comparison(self, condition: str, a: str, b: str) -> Mapping[str, Any]:
+        self.table_i(condition, a)
+        self.table_i(condition, b)
         c = self.comparisons.get(f"{condition}/{a}~{b}")
         if c is None:
             raise _MissingError(f"comparison {condition}/{a} vs {b} not available")
@@ -573,7 +608,7 @@ def _c1_case11(r: _Results) -> Claim:
         predicted=f"<= {_mm(bound)} = inertia residual {_mm(pred['e11_inertia'])} + weight "
                   f"residual through the L = {pred['L']:.3g} 1/s observer "
                   f"{_mm(pred['e11_weight'])} + velocity filter {_mm(pred['e_filter'])}",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion="max error after the transient within the first-order-observer bound",
         explanation="The compensation is not exact ('fully'): a first-order observer leaves "
                     "the (Mhat_law - Mhat_obs) qdd residual and lags the pose-dependent "
@@ -611,7 +646,7 @@ def _c2_tracking(r: _Results) -> Claim:
         predicted=f"force-induced error amplitude: NDOB off |F|/|K - m w^2 + j D w| -> "
                   f"{_mm(p10)}; NDOB on |j w F / Dn(j w)| -> {_mm(p11)} (plus the circle's "
                   "own ~0.2 mm residual)",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion="Case-11's max error below a quarter of Case-10's",
         explanation="'Normal' tracking is not perfect: the first-order observer leaves "
                     "j w/(j w + L) of the 0.2 N sinusoid, about "
@@ -643,7 +678,7 @@ def _c2_estimate(r: _Results) -> Claim:
                  f"rms |f_hat - f| = {f['rms_error'] * 1e3:.3g} mN",
         predicted=f"first-order observer L/(s + L): F_y lag {lag_p * 1e3:.3g} ms, ratio "
                   f"{ratio_p:.3f}; F_x, F_z lag {lag_px * 1e3:.3g} ms, ratio {ratio_px:.3f}",
-        verdict="reproduced" if lag_ok and ratio_ok else "partly",
+        verdict="reproduced" if lag_ok and ratio_ok else "not reproduced",
         criterion="F_y lag within 20 ms and amplitude ratio within 0.05 of the first-order "
                   "prediction",
         explanation="It follows with the observer's lag of about 1/L = "
@@ -673,7 +708,7 @@ def _c2_step(r: _Results) -> Claim:
                  f"{err * 1e3:.3g} mN",
         predicted=f"first order: 63 % after 1/L = {t63_p * 1e3:.3g} ms, 95 % after "
                   f"ln(20)/L = {t95_p * 1e3:.3g} ms (+ <= 1 tick)",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion="t63 within 15 ms of 1/L and final error < 5 % of the step",
         explanation="'Immediately' means a first-order lag of 1/L ~ 0.1 s, which is "
                     "immediate on the paper's 10-s plot; 'accurately' holds in steady state "
@@ -707,7 +742,7 @@ def _c2_step_tracking(r: _Results) -> Claim:
                  f"Case-10 {_mm(d10)}, Case-11 {_mm(d11)}; Case-11 steady max {_mm(s11)}",
         predicted=f"Case-10: sag (m1 + m2) g / K = {_mm(m_tot * g.gravity / g.K)}; Case-11: "
                   f"the step through 1/Dn peaks at {_mm(peak_p)} (+ the circle residual)",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion="Case-11's peak error below 15 % of Case-10's",
         data={"d10": d10, "d11": d11, "pred_peak11": peak_p},
     )
@@ -819,15 +854,17 @@ def _c3_peak11(r: _Results) -> Claim:
         measured=f"deviation from the pre-disturbance position {_cm(dev)} (from the "
                  f"set-point {_cm(dist['max_dev_from_setpoint'])})",
         predicted=f"scalar loop with L = {g.L:.3g} 1/s: {_cm(ws['peak_dev_from_pre'])}; "
-                  f"< 0.5 cm needs L >= {L_needed:.3g} 1/s",
+                  f"< 0.5 cm needs L >= {L_needed:.3g} 1/s (scalar loop)",
         verdict=verdict,
         criterion="deviation < 0.5 cm",
         explanation="With Table I's M_hat = 1e-3 I and Y = 9.58e-3 I the observer's bandwidth "
                     f"is L = {g.L:.3g} 1/s (1.5 Hz): at the pulse's frequency (pi rad/s) it "
                     f"leaves |j w/(j w + L)| = {rejection * 100:.2g} % of the 2 N, which the "
-                    f"soft impedance turns into {_cm(dev)}. The paper's < 0.5 cm needs "
-                    f"L >= {L_needed:.3g} 1/s (e.g. Y = {L_needed * g.mhat[0]:.3g} I with "
-                    "Table I's M_hat), or the paper's own simplification of an exact "
+                    f"soft impedance turns into {_cm(dev)}. The paper's < 0.5 cm needs, by "
+                    f"the scalar loop, L >= {L_needed:.3g} 1/s (e.g. Y = "
+                    f"{L_needed * g.mhat[0]:.3g} I with Table I's M_hat; the closed loop on "
+                    "the arm needs slightly more), or the paper's own simplification of an "
+                    "exact "
                     "estimate (Delta tau_NDOB = 0, Sec. II-B), which gives 0.",
         data={"dev_from_pre": dev, "pred": ws["peak_dev_from_pre"], "L_needed": L_needed},
     )
@@ -851,7 +888,7 @@ def _c3_steady11(r: _Results) -> Claim:
         measured=f"|mean x - x_d| = {_mm(e, 3)} over {st['window']} s (Case-10: {_mm(e10)})",
         predicted=f"0 at rest (eq. 11); the ramp's transient through the slowest pole "
                   f"{pred['slowest_pole']:.3g} 1/s leaves {_mm(resid, 2)} in this window",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion=f"|mean error| <= 2 x the scalar loop's residue + 10 um = {_mm(tol, 2)}",
         data={"measured": e, "tolerance": tol},
     )
@@ -879,7 +916,7 @@ def _p_offline(r: _Results) -> Claim:
         predicted=f"offline: the damping D v = {sc.controller.D} x {v * 1e3:.3g} mm/s = "
                   f"{pred:.3g} N (+ the weight's pose change); online: the observer turns "
                   f"K = 0 into a spring of D L = {sc.controller.D * gains(sc).L:.3g} N/m",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion="offline peak < 2 D v + 0.1 N and < 1/4 of the online peak",
         data={"peak": peak, "peak_online": peak_on, "pred": pred},
     )
@@ -901,7 +938,13 @@ def _p_release(r: _Results) -> Claim:
     q0 = ik(sc.force.hand_from, g.parameter_set)
     q1 = ik(x_release, g.parameter_set, q0)
     dF = float(np.linalg.norm(W - np.linalg.inv(_jac(q1, p)).T @ _jac(q0, p).T @ W))
-    t_on = min((t for t, mode in sc.modes if t >= t_rel and mode == 1), default=t_rel)
+    t_on = min((t for t, mode in sc.modes if t >= t_rel and mode == 1), default=None)
+    if t_on is None or t_on - t_rel > RELEASE_SWITCH_MAX:
+        # the bound grows with the delay: a late switch must not buy a larger allowance
+        raise _MissingError(f"phri/explicit switches ONLINE "
+                            f"{'never' if t_on is None else f'{t_on - t_rel:.3g} s'} after "
+                            f"the release; the paper's procedure switches at it (within "
+                            f"{RELEASE_SWITCH_MAX} s)")
     blend = dict(sc.controller.overrides).get("blend_time", 0.05)
     bound = dF * (t_on - t_rel + blend) / sc.controller.D + dF / (sc.controller.D * g.L)
     faulted = r.m("phri", "explicit", "status", "ticks_faulted")
@@ -911,7 +954,7 @@ def _p_release(r: _Results) -> Claim:
         measured=f"max drift after the release {_mm(drift)}",
         predicted=f"the offline constant misses the weight's pose change by {dF * 1e3:.3g} mN: "
                   f"drift <~ dF (t_online - t_release + blend)/D + dF/(D L) = {_mm(bound)}",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion="drift <= 2x the estimate + 0.2 mm, no fault",
         data={"drift": drift, "bound": bound, "dF": dF},
     )
@@ -928,15 +971,22 @@ def _p_bumpless(r: _Results) -> Claim:
         raise _MissingError("no mode switch in the logged time")
     peak = max(max(s["max_dtau_per_tick"]) for s in sw)
     limit = min(modes["rate_limit_per_tick"])
-    ok = peak < 0.5 * limit
+    # the switch itself is spread: for every switch with something to blend, no single tick
+    # carries more than a tenth of the compensation's excursion (no blend: all of it in one
+    # tick; the torque criterion alone could not see that when a hand moved at the switch)
+    spread = [max(s["max_dcomp_per_tick"]) / max(s["comp_excursion"]) for s in sw
+              if max(s["comp_excursion"]) > BLEND_EXCURSION_MIN]
+    ok = peak < 0.5 * limit and bool(spread) and max(spread) <= 0.1
     return _mk(
         "P.3",
         measured=f"largest per-tick torque change within 0.2 s of a switch {peak * 1e3:.3g} "
-                 f"mN m ({len(sw)} switches)",
+                 f"mN m ({len(sw)} switches); largest single-tick share of a switch's "
+                 f"compensation change {max(spread, default=float('nan')):.3g}",
         predicted=f"a {_blend_ms(r)} ms linear blend of the compensation; the rate limiter "
                   f"caps any step at {limit * 1e3:.3g} mN m per tick",
-        verdict="reproduced" if ok else "partly",
-        criterion="below half the rate limit (the limiter never had to act)",
+        verdict="reproduced" if ok else "not reproduced",
+        criterion="below half the rate limit (the limiter never had to act), and no tick "
+                  "carries more than 1/10 of a switch's compensation change",
         data={"peak": peak, "limit": limit},
     )
 
@@ -964,7 +1014,7 @@ def _e1_model_error(r: _Results) -> Claim:
                  f"model: {_mm(i00)})",
         predicted="the NDOB estimates (M_hat - M) qdd + (S_hat - S) qd + g_hat - g + friction "
                   "with the first-order lag 1/L",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion="Case-01's rms error below 30 % of Case-00's",
         explanation="Simulated stand-in for the experiment: the model error is the "
                     "difference between two published parameter sets plus friction, not the "
@@ -984,7 +1034,7 @@ def _e1_payload(r: _Results) -> Claim:
         "E1.2",
         measured=f"rms error (experiment-like): Case-10 {_mm(e10)}, Case-11 {_mm(e11)}",
         predicted="as C1.2/C1.3 plus the model error of E1.1",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion="Case-11's rms error below 10 % of Case-10's",
         data={"rms10": e10, "rms11": e11},
     )
@@ -1005,7 +1055,7 @@ def _e2_step(r: _Results) -> Claim:
                  f"Case-10 {_mm(d10)}; f_hat_y reaches 95 % of the step after "
                  f"{'n/a' if t95 is None else f'{t95 * 1e3:.3g} ms'}",
         predicted="as C2.4",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion="Case-11's peak below 15 % of Case-10's",
         data={"d11": d11, "d10": d10, "t95": t95},
     )
@@ -1022,7 +1072,7 @@ def _e3_pulse(r: _Results) -> Claim:
         measured=f"deviation from the pre-disturbance position (experiment-like): Case-10 "
                  f"{_cm(d10)}, Case-11 {_cm(d11)}",
         predicted="as C3.2/C3.3 (the model error adds a steady offset, not a pulse response)",
-        verdict="reproduced" if ok else "partly",
+        verdict="reproduced" if ok else "not reproduced",
         criterion="Case-11 below a quarter of Case-10",
         explanation="Reduced about 5x, as in the simulation (C3.3): the paper's experiment "
                     "applied the force by hand, so its size is not known.",

@@ -83,6 +83,7 @@ class LogLike(Protocol):
     f_ext: np.ndarray
     payload: np.ndarray
     tau: np.ndarray
+    tau_comp: np.ndarray
     flags: np.ndarray
     status: np.ndarray
     ndob_mode: np.ndarray
@@ -387,12 +388,22 @@ def _switches(log: LogLike, t: np.ndarray, tau: np.ndarray) -> dict[str, Any]:
     idx = np.nonzero(np.diff(mode) != 0)[0] + 1
     dtau = np.abs(np.diff(tau, axis=0))
     limit = dtau_limits(log.scenario) * log.scenario.dt
+    comp = np.asarray(log.tau_comp)
+    dcomp = np.abs(np.diff(comp, axis=0))
     events = []
     for i in idx:
         span = (t[1:] >= t[i]) & (t[1:] <= t[i] + SWITCH_SPAN)
         peak = np.max(dtau[span], axis=0) if span.any() else np.zeros(3)
+        # the compensation's own change at the switch: its largest excursion from the value
+        # before the switch within the span, and its largest single-tick change (a blend
+        # spreads the excursion over blend_time / dt ticks; no blend is one tick)
+        within = (t >= t[i]) & (t <= t[i] + SWITCH_SPAN)
+        excursion = np.max(np.abs(comp[within] - comp[i - 1]), axis=0) if within.any() \
+            else np.zeros(3)
+        step = np.max(dcomp[span], axis=0) if span.any() else np.zeros(3)
         events.append({"t": float(t[i]), "from": int(mode[i - 1]), "to": int(mode[i]),
-                       "max_dtau_per_tick": _f(peak)})
+                       "max_dtau_per_tick": _f(peak), "comp_excursion": _f(excursion),
+                       "max_dcomp_per_tick": _f(step)})
     return {
         "switches": events,
         "rate_limit_per_tick": _f(limit),

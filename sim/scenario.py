@@ -17,7 +17,7 @@ class ForceKind(StrEnum):
     NONE = "none"
     SINUSOID = "sinusoid"  # eq. 13: F = (a1 sin(2 pi t/t1), a2 sin(2 pi t/t2), a3 cos(2 pi t/t3))
     HALF_SINE = "half_sine"  # eq. 13 y-row restricted to [t_on, t_off]: 2 N bump of Condition 3
-    HAND = "hand"  # spring-damper from a moving anchor to the tip during [t_on, t_off]
+    HAND = "hand"  # spring from a moving anchor + damper against the world, [t_on, t_off]
 
 
 @dataclass(frozen=True)

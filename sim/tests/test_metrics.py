@@ -30,6 +30,7 @@ class FakeLog:
     f_ext: np.ndarray = field(default=None)  # type: ignore[assignment]
     payload: np.ndarray = field(default=None)  # type: ignore[assignment]
     tau: np.ndarray = field(default=None)  # type: ignore[assignment]
+    tau_comp: np.ndarray = field(default=None)  # type: ignore[assignment]
     flags: np.ndarray = field(default=None)  # type: ignore[assignment]
     status: np.ndarray = field(default=None)  # type: ignore[assignment]
     ndob_mode: np.ndarray = field(default=None)  # type: ignore[assignment]
@@ -39,6 +40,7 @@ class FakeLog:
         n = len(self.t)
         for name, shape, dtype in (("f_hat", (n, 3), float), ("f_ext", (n, 3), float),
                                    ("payload", (n,), float), ("tau", (n, 3), float),
+                                   ("tau_comp", (n, 3), float),
                                    ("flags", (n,), np.uint32), ("status", (n,), np.int32),
                                    ("ndob_mode", (n,), np.int32), ("fault", (n,), np.int32)):
             if getattr(self, name) is None:
