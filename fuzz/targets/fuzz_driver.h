@@ -26,7 +26,15 @@
  *       ph15_reset returns PH15_OK for a plausible q;
  *   P7  for those statuses every real of ph15_output is finite, whatever the input held
  *       (an input value the runtime does not validate must reach no output: V3 once
- *       reported a NaN xd_d from a PH15_OK cycle).
+ *       reported a NaN xd_d from a PH15_OK cycle);
+ *   P8  the thermal foldback: out->tau_limit_i is the foldback of the reported winding
+ *       temperature (computed here: tau_max below thermal_warn_c, tau_cont at and beyond
+ *       thermal_max_c, linear between), and |tau_i| is within it, or, when the limit fell
+ *       below the previous torque, not larger than |tau_prev_i| (the rate limit walks it
+ *       down). An audit's mutant that never folded back passed P1..P7 (P2 bounds only by the
+ *       static tau_max); fuzz_step's header bits h5 1..6 seed hot windings to reach it.
+ * P4 also requires a FAULTED cycle to name the same cause as the first fault since the last
+ * reset (the latched cause is sticky until ph15_reset).
  *
  * Record layout (RANGED, FZ_REC bytes): sel, aux, dt(2), dq(3x2), qd(3x2), x_d(3x2),
  * xd_d(3x2), xdd_d(3x2). sel % 32 picks the kind: 0..15 a valid sample; 16..26 one injected
@@ -46,10 +54,12 @@
 
 #ifdef PH15_USE_FLOAT
 #define FZ_TAU_TOL 2e-6 /* float rounding of tau_prev +- dtau_max dt and of the dt sums */
+#define FZ_THERMAL_TOL 1e-4 /* float: T_winding = ambient + rise rounds by ~1e-5 K / K */
 #define FZ_REAL_MIN FLT_MIN
 #define FZ_REAL_MAX FLT_MAX
 #else
 #define FZ_TAU_TOL 1e-12
+#define FZ_THERMAL_TOL 1e-9
 #define FZ_REAL_MIN DBL_MIN
 #define FZ_REAL_MAX DBL_MAX
 #endif
@@ -68,6 +78,7 @@ typedef struct fz_drv {
     int check_p5;       /* assert P5 (off for fuzzed configurations: see fuzz_init.c) */
     int steps;
     int oks, rejects, faults;
+    int32_t fault_cause; /* first fault cause since the last reset (NONE: none yet) */
 } fz_drv;
 
 static inline double fz_credit(const ph15_config *cfg, double dt) {
@@ -89,6 +100,17 @@ static inline void fz_drv_reset_oracle(fz_drv *d) {
     d->tau_prev[0] = d->tau_prev[1] = d->tau_prev[2] = 0.0;
     d->pending = 0.0;
     d->valid_stream = 1;
+    d->fault_cause = PH15_CAUSE_NONE;
+}
+
+/* P8's oracle: the foldback of a winding at T [degC] (ph15_safety.c's rule, written here) */
+static inline double fz_foldback(const ph15_config *cfg, int i, double T) {
+    const double warn = (double)cfg->thermal_warn_c, max = (double)cfg->thermal_max_c;
+    double frac = (T - warn) / (max - warn);
+    double lim;
+    frac = frac < 0.0 ? 0.0 : (frac > 1.0 ? 1.0 : frac);
+    lim = (double)cfg->tau_max[i] - frac * (double)(cfg->tau_max[i] - cfg->tau_cont[i]);
+    return lim > (double)cfg->tau_cont[i] ? lim : (double)cfg->tau_cont[i];
 }
 
 /* check P1..P5 and P7 for one ph15_step result */
@@ -107,6 +129,20 @@ static inline void fz_check_step(fz_drv *d, const ph15_input *in, ph15_status st
         FZ_CHECK(fabs(t) <= lim * (1.0 + FZ_TAU_TOL) + FZ_TAU_TOL,
                  "step %d (kind %d, %s): |tau[%d]| = %.17g > tau_max %.17g", d->steps, kind,
                  ph15_status_name(st), i, t, lim);
+    }
+    for (i = 0; i < 3; ++i) { /* P8 */
+        const double lim = (double)out->tau_limit[i];
+        const double want = fz_foldback(cfg, i, (double)out->T_winding[i]);
+        const double t = fabs((double)out->tau[i]);
+        FZ_CHECK(fabs(lim - want) <= FZ_THERMAL_TOL * (double)cfg->tau_max[i],
+                 "step %d (kind %d, %s): tau_limit[%d] = %.17g, the foldback of T_winding "
+                 "%.9g degC is %.17g", d->steps, kind, ph15_status_name(st), i, lim,
+                 (double)out->T_winding[i], want);
+        FZ_CHECK(t <= lim * (1.0 + FZ_TAU_TOL) + FZ_TAU_TOL ||
+                     t <= fabs(d->tau_prev[i]) * (1.0 + FZ_TAU_TOL) + FZ_TAU_TOL,
+                 "step %d (kind %d, %s): |tau[%d]| = %.17g above the folded-back limit %.17g "
+                 "and above |tau_prev| %.17g", d->steps, kind, ph15_status_name(st), i, t, lim,
+                 fabs(d->tau_prev[i]));
     }
     {
         /* P7: the reals of ph15_output are its leading members, up to flags */
@@ -143,6 +179,12 @@ static inline void fz_check_step(fz_drv *d, const ph15_input *in, ph15_status st
         if (st == PH15_FAULTED) {
             FZ_CHECK(out->fault > PH15_CAUSE_NONE && out->fault < PH15_CAUSE_COUNT,
                      "step %d: FAULTED with fault %d", d->steps, (int)out->fault);
+            if (d->fault_cause == PH15_CAUSE_NONE) {
+                d->fault_cause = out->fault;
+            }
+            FZ_CHECK(out->fault == d->fault_cause,
+                     "step %d: FAULTED names %s, but %s latched first since the reset",
+                     d->steps, ph15_cause_name(out->fault), ph15_cause_name(d->fault_cause));
             d->faults += 1;
         } else {
             FZ_CHECK(out->fault == PH15_CAUSE_NONE && out->reject_cause == PH15_CAUSE_NONE,

@@ -108,10 +108,13 @@ ph15_status ph15_update_publish(ph15_update_mailbox *mb, const ph15_config *cfg,
     v = mb->next_version;
     slot->version = v;
     slot->reserved = 0u;
+    /* published first: the reader can take (and acknowledge) v as soon as the exchange
+     * below makes it visible, and another thread must never see applied_version ahead of
+     * published_version (an audit's monitor thread did, 6 M times in 24 M samples) */
+    upd_store(&mb->published, v, __ATOMIC_RELEASE);
     mb->back = upd_exchange(&mb->shared, mb->back | PH15_UPD_NEW, __ATOMIC_ACQ_REL) & PH15_UPD_IDX;
     mb->next_version = (v == UINT32_MAX) ? 1u : v + 1u; /* 0 means "none": skipped on wrap */
     mb->publications += 1u;
-    upd_store(&mb->published, v, __ATOMIC_RELEASE);
     upd_store(&mb->writer_busy, 0u, __ATOMIC_RELEASE);
     if (version_out != NULL) {
         *version_out = v;
@@ -148,6 +151,13 @@ static void rederive_state(const ph15_params *params, ph15_state *s, const ph15_
     if (s->thermal_magic == PH15_THERMAL_MAGIC) {
         ph15_thermal_carry(cfg, s, s->T_w, s->T_h); /* the rule ph15_reset applies */
         s->T_ambient_ref = cfg->thermal_ambient_c;
+    }
+    /* gravity_off: the HOLD reaction's held gravity follows at once (with invalid samples
+     * it is not refreshed from the model: an audit saw the old gravity held for good) */
+    if (cfg->gravity_off) {
+        for (i = 0; i < 3; ++i) {
+            s->g_hold[i] = PH15_R(0.0);
+        }
     }
     /* ndob_mode is the mode at reset: a set that changes it requests the new mode (the
      * same request ph15_set_mode makes: blended, AUTO restarts its baselines) */

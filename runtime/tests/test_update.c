@@ -463,6 +463,47 @@ static void test_apply_before_reset_and_during_fault(void **unused) {
     assert_int_equal(sim_run(&g_sim, 100), 0);
 }
 
+/* Claim (ph15_update.h, gravity_off; an audit finding): a set with gravity_off = 1 applied
+ * during a latched HOLD fault whose samples stay invalid takes the held gravity away at once:
+ * the torque walks to zero at the rate limit (before, the old gravity was held for good,
+ * since an invalid sample never refreshes it). */
+static void test_gravity_off_reaches_a_hold_with_invalid_samples(void **unused) {
+    ph15_config cfg;
+    int k, i;
+    (void)unused;
+    assert_int_equal(ph15_update_init(&g_mb), PH15_OK);
+    tagged_cfg(&cfg, 0);
+    cfg.fault_reaction = PH15_REACT_HOLD;
+    assert_int_equal(sim_init(&g_sim, &cfg, t_pose(), NULL), PH15_OK);
+    g_sim.host_qd = 1;
+    assert_int_equal(sim_run(&g_sim, 500), 0);
+    for (k = 0; k < 2; ++k) { /* two NaN samples latch q_nonfinite: HOLD */
+        sim_prepare(&g_sim);
+        g_sim.in.q[1] = (ph15_real)NAN;
+        (void)sim_commit(&g_sim);
+    }
+    assert_int_equal(g_sim.c.state.fault, PH15_CAUSE_Q_NONFINITE);
+    assert_true(t_max3abs(g_sim.c.state.g_hold) > 0.01); /* a real load is held */
+    cfg.gravity_off = 1;
+    assert_int_equal(ph15_update_publish(&g_mb, &cfg, NULL, NULL), PH15_OK);
+    assert_int_equal(ph15_update_apply(&g_sim.c, &g_mb, NULL), PH15_UPDATE_TAKEN);
+    for (i = 0; i < 3; ++i) {
+        assert_true(g_sim.c.state.g_hold[i] == PH15_R(0.0));
+    }
+    for (k = 0; k < 300; ++k) {
+        sim_prepare(&g_sim);
+        g_sim.in.q[1] = (ph15_real)NAN; /* the samples stay invalid */
+        assert_int_equal(sim_commit(&g_sim), PH15_FAULTED);
+        assert_true(t_rate_ok(&g_sim.c.params.cfg, g_sim.prev.tau, g_sim.out.tau, 1e-3));
+        for (i = 0; i < 3; ++i) {
+            assert_true(t_abs(g_sim.out.tau[i]) <= t_abs(g_sim.prev.tau[i]));
+        }
+    }
+    for (i = 0; i < 3; ++i) {
+        assert_true(g_sim.out.tau[i] == PH15_R(0.0));
+    }
+}
+
 /* Claim: misuse returns a status and changes nothing: NULL arguments, a mailbox that was
  * never initialised, a controller that ph15_init refused (the waiting set is kept for a
  * later apply), a second writer while a publish is in progress, corrupt indices. */
@@ -695,6 +736,7 @@ int main(void) {
         cmocka_unit_test(test_observer_gain_change_keeps_estimate),
         cmocka_unit_test(test_mode_and_blend_rules),
         cmocka_unit_test(test_apply_before_reset_and_during_fault),
+        cmocka_unit_test(test_gravity_off_reaches_a_hold_with_invalid_samples),
         cmocka_unit_test(test_misuse),
         cmocka_unit_test(test_version_wrap),
         cmocka_unit_test(test_pure_form),

@@ -44,6 +44,11 @@
  *     per-cycle torque change |tau(k) - tau(k-1)| <= dtau_max dt, so a gain change is
  *     bumpless in torque (runtime/tests/test_update.c). Raising dtau_max therefore allows
  *     a larger step at once: lower it first, or change it with the gains it protects.
+ *     A lowered tau_max is the cycle's limit at once, but the rate limit still governs the
+ *     step: a torque above the new limit is walked down to it at dtau_max (never grows,
+ *     never a step), which takes |tau| - tau_max_new over dtau_max seconds (1-2 cycles with
+ *     the defaults; 50 cycles for 0.035 -> 0.01 N m at 0.5 N m/s), the rule of the thermal
+ *     foldback's falling limit.
  *   - observer: z is kept; if ndob_Y changes, z and the held observer input are shifted by
  *     (Y_old - Y_new) qd (qd = the velocity used in the last cycle), which keeps the
  *     estimate tau_NDOB = z + Y qd continuous (the rule ph15_step uses to start z after a
@@ -58,7 +63,9 @@
  *     other frame from the next cycle (equal at the pose of the switch; the torque-rate
  *     limit bounds the difference elsewhere).
  *   - blend in progress: its fraction is kept (the elapsed time is rescaled to the new
- *     blend_time), so the compensation does not jump.
+ *     blend_time), so the compensation does not jump; except to blend_time = 0, which
+ *     means no blend: the compensation goes to its target in the next cycle (the torque
+ *     rate limit bounds the step).
  *   - reference: PH15_REF_CIRCLE and PH15_REF_SETPOINT are functions of the time since
  *     reset (and of x at reset), so a new setpoint or ramp time is a step of x_d, as a
  *     set-point step of reliability.md (b) row 12: torque rate limited; set
@@ -71,10 +78,14 @@
  *   - motor thermal model: the modelled absolute temperatures are kept (the motors did
  *     not cool; a new thermal_ambient_c shifts the stored rises: ph15.h T_ambient_ref);
  *     new motor or thermal parameters, and the limits they fold back to, take effect in
- *     the next ph15_step.
+ *     the next ph15_step. A kept rise beyond ten times the new set's allowed rise (a set
+ *     with much lower thermal limits than the motors' present temperature) is taken as
+ *     corrupt: the winding restarts at the new limit (fully folded back), not at its
+ *     temperature.
  *   - latched fault: the fault stays latched (only ph15_reset leaves it); the new set's
  *     fault_reaction governs the reaction from the next step, and ph15_reset uses the new
- *     set. gravity_off: the next cycle recomputes the HOLD gravity.
+ *     set. gravity_off: applied at once to the held gravity of a HOLD reaction (also while
+ *     the samples stay invalid); otherwise the next cycle recomputes it.
  *   - a controller between ph15_init and ph15_reset: the parameters are replaced; nothing
  *     else (ph15_reset derives the state from them).
  * ph15_init() on the controller replaces its parameters outside the mailbox (the recovery
