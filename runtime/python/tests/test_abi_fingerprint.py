@@ -1,6 +1,7 @@
 """PH15_ABI_VERSION is bumped whenever the public layout changes (ph15.h: "Bumped whenever a
-public struct's layout or an enum value changes"). The fingerprint below is the sha256 of the layout-bearing
-text of ph15.h and of the generated sizes it uses: every typedef struct/enum body and every
+public struct's layout or an enum value changes"). The fingerprint below is the sha256 of
+the layout-bearing text of ph15.h and of the generated sizes it uses: every typedef
+struct/enum body and every
 numeric #define except the version macros, with comments and whitespace removed (so editing a
 comment changes nothing; adding, removing, reordering or retyping a field, or renumbering an
 enum or a flag, does). A golden value by design, as a regeneration test's file is: when it
