@@ -296,6 +296,8 @@ def checks(s: dict[str, Any], b: dict[str, list[float]]) -> list[dict[str, Any]]
     row("modelled winding <= thermal_max_c (+0.05 K), cycles with THERMAL",
         [round(s["max_T_winding"], 3), s["flags_ok_cycles"]["thermal"]],
         s["thermal_max_c"] + 0.05, s["max_T_winding"] <= s["thermal_max_c"] + 0.05)
+    row("tau_limit = foldback of T_winding, |tau| within it or walking down (violations)",
+        c["foldback_violations"], 0, c["foldback_violations"] == 0)
     row("|dtau| <= dtau_max dt_eff (violations)", c["rate_violations"], 0,
         c["rate_violations"] == 0)
     row("rejected sample holds tau bit for bit (violations)", c["reject_hold_violations"], 0,

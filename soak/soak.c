@@ -231,6 +231,7 @@ typedef struct counters {
     uint64_t reject_cause[PH15_CAUSE_COUNT];
     uint64_t fault_cause[PH15_CAUSE_COUNT];
     uint64_t nonfinite, tau_limit_viol, rate_viol, hold_viol, ramp_viol;
+    uint64_t foldback_viol; /* tau_limit not the foldback of T_winding, or tau above it and growing */
     uint64_t spurious_reject, spurious_fault, wrong_cause;
     uint64_t records_checked, records_bad, records_changed, dropped;
     uint64_t recoveries, ramp_recoveries, hold_recoveries, reset_fail;
@@ -1259,6 +1260,23 @@ int main(int argc, char **argv) {
         if (rej && memcmp(out.tau, prev_out.tau, sizeof(out.tau)) != 0) {
             C.hold_viol += 1u;
         }
+        for (i = 0; i < 3; ++i) {
+            /* the thermal foldback (ph15_safety.c's rule, written here from the reported
+             * winding temperature): tau_max below thermal_warn_c, tau_cont at thermal_max_c,
+             * linear between; the torque within it, or walking down to a limit that fell
+             * below it (an audit's never-folding-back mutant passed every other check) */
+            const ph15_config *fc = &ctl.params.cfg;
+            const double warn = (double)fc->thermal_warn_c, tmax = (double)fc->thermal_max_c;
+            double frac = ((double)out.T_winding[i] - warn) / (tmax - warn), want;
+            frac = frac < 0.0 ? 0.0 : (frac > 1.0 ? 1.0 : frac);
+            want = (double)fc->tau_max[i] - frac * (double)(fc->tau_max[i] - fc->tau_cont[i]);
+            want = want > (double)fc->tau_cont[i] ? want : (double)fc->tau_cont[i];
+            if (!(fabs((double)out.tau_limit[i] - want) <= 1e-9 * (double)fc->tau_max[i]) ||
+                !(fabs((double)out.tau[i]) <= (double)out.tau_limit[i] * (1.0 + 1e-12) + 1e-15 ||
+                  fabs((double)out.tau[i]) <= fabs((double)prev_out.tau[i]) * (1.0 + 1e-12) + 1e-15)) {
+                C.foldback_viol += 1u;
+            }
+        }
         upd_max3(C.max_tau, out.tau);
         for (i = 0; i < 3; ++i) {
             C.max_T_winding = fmax(C.max_T_winding, (double)out.T_winding[i]);
@@ -1532,9 +1550,10 @@ int main(int argc, char **argv) {
     fprintf(jf, " \"checks\": {\"nonfinite_outputs\": %" PRIu64 ", \"tau_limit_violations\": %" PRIu64
                 ", \"rate_violations\": %" PRIu64 ", \"reject_hold_violations\": %" PRIu64
                 ", \"ramp_violations\": %" PRIu64 ", \"spurious_rejects\": %" PRIu64
-                ", \"spurious_faults\": %" PRIu64 ", \"fault_not_sticky\": %" PRIu64 "},\n",
+                ", \"spurious_faults\": %" PRIu64 ", \"fault_not_sticky\": %" PRIu64
+                ", \"foldback_violations\": %" PRIu64 "},\n",
             C.nonfinite, C.tau_limit_viol, C.rate_viol, C.hold_viol, C.ramp_viol,
-            C.spurious_reject, C.spurious_fault, C.wrong_cause);
+            C.spurious_reject, C.spurious_fault, C.wrong_cause, C.foldback_viol);
     fprintf(jf, " \"records\": {\"checked\": %" PRIu64 ", \"mismatched\": %" PRIu64
                 ", \"changed_before_recovery\": %" PRIu64 ", \"dropped\": %" PRIu64 "},\n",
             C.records_checked, C.records_bad, C.records_changed, C.dropped);
