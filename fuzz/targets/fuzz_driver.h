@@ -33,6 +33,9 @@
  *       below the previous torque, not larger than |tau_prev_i| (the rate limit walks it
  *       down). An audit's mutant that never folded back passed P1..P7 (P2 bounds only by the
  *       static tau_max); fuzz_step's header bits h5 1..6 seed hot windings to reach it.
+ *   P9  a FAULTED cycle whose reaction is RAMP (ph15_fault_reaction_of the fault, or the
+ *       flag PH15_FLAG_RAMP_FORCED) never grows |tau_i| nor changes its sign, the latching
+ *       cycle included (an audit's mutant that ramped one step past zero passed P1..P8).
  * P4 also requires a FAULTED cycle to name the same cause as the first fault since the last
  * reset (the latched cause is sticky until ph15_reset).
  *
@@ -185,6 +188,15 @@ static inline void fz_check_step(fz_drv *d, const ph15_input *in, ph15_status st
             FZ_CHECK(out->fault == d->fault_cause,
                      "step %d: FAULTED names %s, but %s latched first since the reset",
                      d->steps, ph15_cause_name(out->fault), ph15_cause_name(d->fault_cause));
+            if (ph15_fault_reaction_of(cfg, out->fault) == PH15_REACT_RAMP ||
+                (out->flags & PH15_FLAG_RAMP_FORCED) != 0u) { /* P9 */
+                for (i = 0; i < 3; ++i) {
+                    const double t = (double)out->tau[i], p = d->tau_prev[i];
+                    FZ_CHECK(fabs(t) <= fabs(p) * (1.0 + FZ_TAU_TOL) + FZ_TAU_TOL && t * p >= 0.0,
+                             "step %d: RAMP (%s) moved tau[%d] from %.17g to %.17g", d->steps,
+                             ph15_cause_name(out->fault), i, p, t);
+                }
+            }
             d->faults += 1;
         } else {
             FZ_CHECK(out->fault == PH15_CAUSE_NONE && out->reject_cause == PH15_CAUSE_NONE,
