@@ -1349,7 +1349,14 @@ int main(int argc, char **argv) {
                 msg("cycle %" PRIu64 ": %s %d: fault not sticky (status %d, cause %d)\n", k,
                     "fault", 0, (int)st, (int)out.fault);
             }
-            if (ph15_fault_reaction_of(&ctl.params.cfg, fault_cause) == PH15_REACT_RAMP) {
+        }
+        if (flt) {
+            /* RAMP never grows |tau_i| nor changes its sign: every FAULTED cycle, the latching
+             * one included (an audit found it skipped), and also when a device error forced
+             * a HOLD to ramp (PH15_FLAG_RAMP_FORCED) */
+            const int32_t cause = faulted ? fault_cause : out.fault;
+            if (ph15_fault_reaction_of(&ctl.params.cfg, cause) == PH15_REACT_RAMP ||
+                (out.flags & PH15_FLAG_RAMP_FORCED) != 0u) {
                 for (i = 0; i < 3; ++i) {
                     if (fabs((double)out.tau[i]) > fabs((double)prev_out.tau[i]) ||
                         (double)out.tau[i] * (double)prev_out.tau[i] < 0.0) {
