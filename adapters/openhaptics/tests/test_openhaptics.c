@@ -534,6 +534,24 @@ static void test_reset_refused(void **unused) {
     assert_int_equal(hd_fake_state.violations, 0);
 }
 
+/* One servo tick of a device in error (or uncalibrated) while a torque ramps out: FAULTED
+ * with PH15_CAUSE_DEVICE, each joint's torque moves by at most dtau_max dt (in mN m) and
+ * never grows; prev becomes this tick's torque. */
+static void tick_device_fault_ramp(const double raw0[3], int k, const ph15_config *cfg,
+                                   double prev[3]) {
+    int j;
+    device_pose(raw0, k);
+    assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
+    assert_int_equal(oh.status, PH15_FAULTED);
+    assert_int_equal(oh.out.fault, PH15_CAUSE_DEVICE);
+    for (j = 0; j < 3; ++j) {
+        const double step = 1000.0 * (double)cfg->dtau_max[j] * (double)cfg->dt_nominal;
+        assert_true(fabs(hd_fake_state.torque[j] - prev[j]) <= step * (1.0 + 1e-6));
+        assert_true(fabs(hd_fake_state.torque[j]) <= fabs(prev[j]));
+    }
+    memcpy(prev, hd_fake_state.torque, 3 * sizeof prev[0]);
+}
+
 /* A reset requested while the device reports an error (on the stack now, or raised at the
  * end of the last servo frame) is refused, and the error is not lost: the torque the
  * device holds does not change in the refused reset's frame, the next servo tick reports
@@ -569,17 +587,7 @@ static void test_reset_refused_while_running_keeps_the_fault(void **unused) {
         assert_memory_equal(held, hd_fake_state.torque, sizeof held); /* no step */
         memcpy(prev, held, sizeof prev);
         for (i = 0; i < 100; ++i) {
-            int j;
-            device_pose(raw0, ++k);
-            assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
-            assert_int_equal(oh.status, PH15_FAULTED);
-            assert_int_equal(oh.out.fault, PH15_CAUSE_DEVICE);
-            for (j = 0; j < 3; ++j) {
-                const double step = 1000.0 * (double)cfg.dtau_max[j] * (double)cfg.dt_nominal;
-                assert_true(fabs(hd_fake_state.torque[j] - prev[j]) <= step * (1.0 + 1e-6));
-                assert_true(fabs(hd_fake_state.torque[j]) <= fabs(prev[j]));
-            }
-            memcpy(prev, hd_fake_state.torque, sizeof prev);
+            tick_device_fault_ramp(raw0, ++k, &cfg, prev);
         }
         assert_true(prev[0] == 0.0 && prev[1] == 0.0 && prev[2] == 0.0); /* ramped out */
         assert_int_equal(ph15_oh_reset_cb(&oh), HD_CALLBACK_DONE); /* quiet device */
@@ -603,7 +611,7 @@ static void test_calibration_not_ok_is_a_device_fault(void **unused) {
     ph15_config cfg;
     ph15_config_error err;
     double prev[3];
-    int k, i;
+    int k;
     (void)unused;
     ph15_oh_config_default(&o);
     ph15_config_default(&cfg);
@@ -629,16 +637,7 @@ static void test_calibration_not_ok_is_a_device_fault(void **unused) {
     assert_true(fabs(prev[0]) + fabs(prev[1]) + fabs(prev[2]) > 100.0); /* a load held */
     hd_fake_state.calibration = HD_CALIBRATION_NEEDS_MANUAL_INPUT;
     for (k = 201; k <= 400; ++k) {
-        device_pose(raw0, k);
-        assert_int_equal(ph15_oh_servo(&oh), HD_CALLBACK_CONTINUE);
-        assert_int_equal(oh.status, PH15_FAULTED);
-        assert_int_equal(oh.out.fault, PH15_CAUSE_DEVICE);
-        for (i = 0; i < 3; ++i) {
-            const double step = 1000.0 * (double)cfg.dtau_max[i] * (double)cfg.dt_nominal;
-            assert_true(fabs(hd_fake_state.torque[i] - prev[i]) <= step * (1.0 + 1e-6));
-            assert_true(fabs(hd_fake_state.torque[i]) <= fabs(prev[i]));
-        }
-        memcpy(prev, hd_fake_state.torque, sizeof prev);
+        tick_device_fault_ramp(raw0, k, &cfg, prev);
     }
     assert_true(prev[0] == 0.0 && prev[1] == 0.0 && prev[2] == 0.0);
     assert_int_equal(ph15_oh_reset_cb(&oh), HD_CALLBACK_DONE);
