@@ -271,19 +271,14 @@ void ph15_thermal_carry(const ph15_config *cfg, const ph15_state *s, ph15_real T
     int i;
     for (i = 0; i < 3; ++i) {
         const ph15_real w = s->T_w[i], h = s->T_h[i];
-        if (ph15_finite(shift) && ph15_thermal_rise_plausible(cfg, w) &&
-            ph15_thermal_rise_plausible(cfg, h)) {
-            Tw[i] = ph15_max(w + shift, PH15_R(0.0)); /* finite: no NaN to clamp */
-            Th[i] = ph15_max(h + shift, PH15_R(0.0));
-        } else {
-            Tw[i] = lim;
-            Th[i] = lim * cfg->thermal_r_ha / (cfg->thermal_r_wh + cfg->thermal_r_ha);
-        }
-        if (!ph15_thermal_rise_plausible(cfg, Tw[i]) ||
-            !ph15_thermal_rise_plausible(cfg, Th[i])) { /* shifted beyond the model's range */
-            Tw[i] = lim;
-            Th[i] = lim * cfg->thermal_r_ha / (cfg->thermal_r_wh + cfg->thermal_r_ha);
-        }
+        /* plausible as kept, and still plausible shifted (max: finite here, no NaN) */
+        const int ok = ph15_finite(shift) && ph15_thermal_rise_plausible(cfg, w) &&
+                       ph15_thermal_rise_plausible(cfg, h) &&
+                       ph15_thermal_rise_plausible(cfg, ph15_max(w + shift, PH15_R(0.0))) &&
+                       ph15_thermal_rise_plausible(cfg, ph15_max(h + shift, PH15_R(0.0)));
+        Tw[i] = ok ? ph15_max(w + shift, PH15_R(0.0)) : lim;
+        Th[i] = ok ? ph15_max(h + shift, PH15_R(0.0))
+                   : lim * cfg->thermal_r_ha / (cfg->thermal_r_wh + cfg->thermal_r_ha);
     }
 }
 
