@@ -134,10 +134,9 @@ def test_every_cited_test_name_is_a_registered_test(proof) -> None:
     the sources; and every "`X.c` (double and float, N tests)" count equals X.c's
     registrations (an audit found 13 claimed for 14)."""
     docs = README + (REPO / "docs" / "fault_table.md").read_text()
-    cited = set(re.findall(r"`(test_\w+)`", docs)) - {n for n in re.findall(
-        r"`(test_\w+\.(?:py|c))`", docs)}
+    cited = set(re.findall(r"`(test_\w+)`", docs))  # a file name (`test_x.py`) has a dot
     registered = _registered_tests()
-    missing = sorted(c for c in cited if c not in registered and not c.endswith(("_py", "_c")))
+    missing = sorted(c for c in cited if c not in registered)
     assert not missing, f"cited but not registered tests: {missing}"
     counts = re.findall(r"`(\w+\.c)` \(double and float, (\d+) tests\)", docs)
     for fname, n in counts:
